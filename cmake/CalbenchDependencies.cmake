@@ -1,0 +1,15 @@
+# Every dependency is a Debian 12 package; cmake/debian-packages.txt lists them and
+# cmake/bootstrap.sh installs the ones that are missing.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(GSL REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(SQLite3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(tomlplusplus REQUIRED IMPORTED_TARGET tomlplusplus)
+find_package(SUNDIALS REQUIRED COMPONENTS cvode nvecserial)
+if(CALBENCH_BUILD_TESTS)
+  find_package(Catch2 2.13 REQUIRED)
+endif()

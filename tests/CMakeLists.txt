@@ -1,0 +1,40 @@
+# One Catch2 executable per source folder (tests/<folder>/ mirrors <folder>/). Every test case
+# carries one of the label tags below; each becomes a ctest label, so `ctest -L physics` or
+# `ctest -LE slow` select by kind. The default suite (the test presets) leaves out `slow`.
+include(Catch)
+set(CALBENCH_TEST_LABELS unit statistics physics cli slow)
+
+add_library(calbench_catch_main OBJECT main.cpp)
+target_link_libraries(calbench_catch_main PUBLIC Catch2::Catch2)
+
+function(calbench_add_test_folder folder)
+  cmake_parse_arguments(ARG "" "" "LINK" ${ARGN})
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  set(target calbench_tests_${folder})
+  add_executable(${target} ${sources} $<TARGET_OBJECTS:calbench_catch_main>)
+  target_link_libraries(${target} PRIVATE Catch2::Catch2 ${ARG_LINK})
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${target} PRIVATE
+    CALBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    CALBENCH_EXE="$<TARGET_FILE:calbench>")
+  add_dependencies(${target} calbench)
+  calbench_warnings(${target})
+  set(unlabelled "")
+  foreach(label IN LISTS CALBENCH_TEST_LABELS)
+    catch_discover_tests(${target} TEST_SPEC "[${label}]" TEST_PREFIX "${folder}/${label}: "
+                         PROPERTIES LABELS "${label};${folder}" TIMEOUT 1500)
+    string(APPEND unlabelled "~[${label}]")
+  endforeach()
+  # A test case without a label tag still runs, under the label `unlabelled`.
+  catch_discover_tests(${target} TEST_SPEC "${unlabelled}" TEST_PREFIX "${folder}/unlabelled: "
+                       PROPERTIES LABELS "unlabelled;${folder}")
+endfunction()
+
+calbench_add_test_folder(calibration LINK calbench_calibration calbench_data)
+calbench_add_test_folder(dem LINK calbench_dem)
+calbench_add_test_folder(imaging LINK calbench_imaging)
+calbench_add_test_folder(bench LINK calbench_bench)
+calbench_add_test_folder(data LINK calbench_data)
