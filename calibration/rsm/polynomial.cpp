@@ -147,7 +147,7 @@ double PolynomialModel::predict(const Eigen::VectorXd& x) const {
   return (model_matrix(terms, x.transpose()) * coefficients)(0);
 }
 
-Eigen::VectorXd PolynomialModel::predict(const Eigen::MatrixXd& x) const {
+Eigen::VectorXd PolynomialModel::predict_rows(const Eigen::MatrixXd& x) const {
   return model_matrix(terms, x) * coefficients;
 }
 
