@@ -45,7 +45,7 @@ struct PolynomialModel {
   Eigen::VectorXd coefficients;  ///< one per term
 
   double predict(const Eigen::VectorXd& x) const;
-  Eigen::VectorXd predict_rows(const Eigen::MatrixXd  Eigen::VectorXd predict(const Eigen::MatrixXd& x) const;  ///< one per row x) const;  ///< one prediction per row of x
+  Eigen::VectorXd predict_rows(const Eigen::MatrixXd& x) const;  ///< one prediction per row of x
   Eigen::VectorXd gradient(const Eigen::VectorXd& x) const;
   Eigen::MatrixXd hessian(const Eigen::VectorXd& x) const;
   /// "Y = 57.52 - 71.21 X1 + ..." with `digits` significant digits per coefficient.
