@@ -33,8 +33,8 @@ LeastSquaresFit least_squares(const Eigen::MatrixXd& x, const Eigen::VectorXd& y
                               const std::vector<std::string>& column_names);
 
 /// Relative size of the smallest pivot of the equilibrated QR below which a column counts as
-/// aliased. Longley's equilibrated X has pivots around 1e-8 relative; an exactly aliased design
-/// gives about 1e-16.
+/// aliased. Longley's equilibrated X (condition number 4.3e4) has its smallest pivot near 2e-5
+/// relative; an exactly aliased design gives about 1e-16.
 inline constexpr double alias_tolerance = 1e-11;
 
 struct CoefficientRow {
