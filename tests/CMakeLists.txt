@@ -34,7 +34,7 @@ function(calbench_add_test_folder folder)
 endfunction()
 
 calbench_add_test_folder(calibration LINK calbench_calibration calbench_data)
-calbench_add_test_folder(dem LINK calbench_dem)
+calbench_add_test_folder(dem LINK calbench_dem SUNDIALS::cvode SUNDIALS::nvecserial)
 calbench_add_test_folder(imaging LINK calbench_imaging)
 calbench_add_test_folder(bench LINK calbench_bench)
 calbench_add_test_folder(data LINK calbench_data)

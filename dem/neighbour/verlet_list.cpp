@@ -1,0 +1,151 @@
+#include "dem/neighbour/verlet_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace calbench::dem::neighbour {
+namespace {
+
+// Cells of side >= the largest interaction distance, so a sphere's neighbours lie in the 27
+// cells around it. Spheres are bucketed by a counting sort (cell_start / sorted).
+struct CellGrid {
+  Vec3 origin;
+  double inverse_size;
+  long nx, ny, nz;
+  std::vector<std::uint32_t> cell_start, sorted;
+  std::vector<std::uint32_t> cell_of;
+
+  CellGrid(const std::vector<Vec3>& x, double cell_size) {
+    Vec3 lo = x[0], hi = x[0];
+    for (const auto& p : x) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    // Bound the number of cells by a few per sphere, in case one sphere flew far away.
+    const double volume_cells = ((hi - lo).array() / cell_size + 1.0).prod();
+    const double limit = 8.0 * static_cast<double>(x.size()) + 64.0;
+    if (volume_cells > limit) cell_size *= std::cbrt(volume_cells / limit);
+    origin = lo;
+    inverse_size = 1.0 / cell_size;
+    nx = static_cast<long>((hi.x() - lo.x()) * inverse_size) + 1;
+    ny = static_cast<long>((hi.y() - lo.y()) * inverse_size) + 1;
+    nz = static_cast<long>((hi.z() - lo.z()) * inverse_size) + 1;
+    cell_of.resize(x.size());
+    cell_start.assign(static_cast<std::size_t>(nx * ny * nz) + 1, 0);
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      cell_of[i] = static_cast<std::uint32_t>(index(coordinate(x[i], 0), coordinate(x[i], 1), coordinate(x[i], 2)));
+      ++cell_start[cell_of[i] + 1];
+    }
+    std::partial_sum(cell_start.begin(), cell_start.end(), cell_start.begin());
+    sorted.resize(x.size());
+    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+    for (std::size_t i = 0; i < x.size(); ++i) sorted[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+  }
+  long coordinate(const Vec3& p, int axis) const {
+    const long n = axis == 0 ? nx : axis == 1 ? ny : nz;
+    return std::clamp(static_cast<long>((p[axis] - origin[axis]) * inverse_size), 0L, n - 1);
+  }
+  long index(long ix, long iy, long iz) const { return (iz * ny + iy) * nx + ix; }
+
+  template <class F>
+  void for_each_near(const Vec3& p, F&& f) const {
+    const long cx = coordinate(p, 0), cy = coordinate(p, 1), cz = coordinate(p, 2);
+    for (long iz = std::max(cz - 1, 0L); iz <= std::min(cz + 1, nz - 1); ++iz)
+      for (long iy = std::max(cy - 1, 0L); iy <= std::min(cy + 1, ny - 1); ++iy)
+        for (long ix = std::max(cx - 1, 0L); ix <= std::min(cx + 1, nx - 1); ++ix) {
+          const long c = index(ix, iy, iz);
+          for (std::uint32_t k = cell_start[c]; k < cell_start[c + 1]; ++k) f(sorted[k]);
+        }
+  }
+};
+
+}  // namespace
+
+void VerletList::build(const std::vector<Vec3>& position, const std::vector<double>& radius,
+                       const std::vector<int>& body, double skin, int threads) {
+  const std::size_t n = position.size();
+  skin_ = skin;
+  ++builds_;
+  reference_ = position;
+  std::vector<std::uint32_t> offsets(n + 1, 0);
+  std::vector<std::uint32_t> neighbours;
+  if (n > 0) {
+    const double max_radius = *std::max_element(radius.begin(), radius.end());
+    const CellGrid grid(position, 2.0 * max_radius + skin);
+    auto accept = [&](std::size_t i, std::uint32_t j) {
+      if (j <= i || (body[i] >= 0 && body[i] == body[j])) return false;
+      const double reach = radius[i] + radius[j] + skin;
+      return (position[i] - position[j]).squaredNorm() < reach * reach;
+    };
+    std::vector<std::uint32_t> count(n, 0);
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (std::size_t i = 0; i < n; ++i) {
+      std::uint32_t c = 0;
+      grid.for_each_near(position[i], [&](std::uint32_t j) { c += accept(i, j); });
+      count[i] = c;
+    }
+    for (std::size_t i = 0; i < n; ++i) offsets[i + 1] = offsets[i] + count[i];
+    neighbours.resize(offsets[n]);
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (std::size_t i = 0; i < n; ++i) {
+      std::uint32_t k = offsets[i];
+      grid.for_each_near(position[i], [&](std::uint32_t j) {
+        if (accept(i, j)) neighbours[k++] = j;
+      });
+      std::sort(neighbours.begin() + offsets[i], neighbours.begin() + offsets[i + 1]);
+    }
+  }
+  // Carry the history of pairs that were listed before (rows are sorted, so a merge finds them).
+  std::vector<contact::ContactHistory> history(neighbours.size());
+  const std::size_t old_rows = offsets_.size() - 1;
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::size_t i = 0; i < std::min(n, old_rows); ++i) {
+    std::uint32_t a = offsets_[i];
+    const std::uint32_t a_end = offsets_[i + 1];
+    for (std::uint32_t k = offsets[i]; k < offsets[i + 1] && a < a_end; ++k) {
+      while (a < a_end && neighbours_[a] < neighbours[k]) ++a;
+      if (a < a_end && neighbours_[a] == neighbours[k]) history[k] = history_[a];
+    }
+  }
+  offsets_ = std::move(offsets);
+  neighbours_ = std::move(neighbours);
+  history_ = std::move(history);
+}
+
+bool VerletList::needs_rebuild(const std::vector<Vec3>& position) const {
+  if (reference_.size() != position.size()) return true;
+  const double limit_sq = 0.25 * skin_ * skin_;
+  const std::size_t n = position.size();
+  bool moved = false;
+#pragma omp parallel for schedule(static) reduction(|| : moved)
+  for (std::size_t i = 0; i < n; ++i) moved = moved || (position[i] - reference_[i]).squaredNorm() > limit_sq;
+  return moved;
+}
+
+void VerletList::remap(const std::vector<long>& old_to_new) {
+  std::size_t n_new = 0;
+  for (long m : old_to_new) n_new += m >= 0;
+  std::vector<std::uint32_t> offsets(n_new + 1, 0);
+  std::vector<std::uint32_t> neighbours;
+  std::vector<contact::ContactHistory> history;
+  std::vector<Vec3> reference(n_new);
+  for (std::size_t i = 0; i + 1 < offsets_.size(); ++i) {
+    if (old_to_new[i] < 0) continue;
+    const std::size_t row = static_cast<std::size_t>(old_to_new[i]);
+    if (!reference_.empty()) reference[row] = reference_[i];
+    for (std::uint32_t k = offsets_[i]; k < offsets_[i + 1]; ++k) {
+      const long j = old_to_new[neighbours_[k]];
+      if (j < 0) continue;
+      neighbours.push_back(static_cast<std::uint32_t>(j));
+      history.push_back(history_[k]);
+    }
+    offsets[row + 1] = static_cast<std::uint32_t>(neighbours.size());
+  }
+  offsets_ = std::move(offsets);
+  neighbours_ = std::move(neighbours);
+  history_ = std::move(history);
+  if (!reference_.empty()) reference_ = std::move(reference);
+}
+
+}  // namespace calbench::dem::neighbour

@@ -1,0 +1,60 @@
+#pragma once
+// Half Verlet list (each pair once, stored with its lower index) built from a cell grid, with
+// the per-contact history carried over when the list is rebuilt. Rebuilt when some sphere has
+// moved more than half the skin since the last build, so no pair can come into contact unseen.
+#include <cstdint>
+#include <vector>
+
+#include "dem/bytes.hpp"
+#include "dem/contact/contact.hpp"
+#include "dem/vector.hpp"
+
+namespace calbench::dem::neighbour {
+
+class VerletList {
+ public:
+  /// Rebuilds from positions and radii; pairs of spheres of the same body (>= 0) are left out.
+  /// `history` entries of pairs present before and after are kept, new pairs start at zero.
+  void build(const std::vector<Vec3>& position, const std::vector<double>& radius, const std::vector<int>& body,
+             double skin, int threads);
+
+  /// True when some sphere moved more than skin/2 since the last build (or the count changed).
+  bool needs_rebuild(const std::vector<Vec3>& position) const;
+
+  /// Remaps indices after spheres were removed (old-to-new, -1 removed); keeps the histories.
+  void remap(const std::vector<long>& old_to_new);
+
+  const std::vector<std::uint32_t>& offsets() const { return offsets_; }
+  const std::vector<std::uint32_t>& neighbours() const { return neighbours_; }
+  std::vector<contact::ContactHistory>& history() { return history_; }
+  const std::vector<contact::ContactHistory>& history() const { return history_; }
+  std::size_t builds() const { return builds_; }
+  void invalidate() { reference_.clear(); }
+
+  void save(ByteWriter& out) const {
+    out.put_vector(offsets_);
+    out.put_vector(neighbours_);
+    out.put_vector(history_);
+    out.put_vector(reference_);
+    out.put(skin_);
+    out.put(builds_);
+  }
+  void load(ByteReader& in) {
+    offsets_ = in.get_vector<std::uint32_t>();
+    neighbours_ = in.get_vector<std::uint32_t>();
+    history_ = in.get_vector<contact::ContactHistory>();
+    reference_ = in.get_vector<Vec3>();
+    skin_ = in.get<double>();
+    builds_ = in.get<std::size_t>();
+  }
+
+ private:
+  std::vector<std::uint32_t> offsets_{0};   // row i is neighbours_[offsets_[i] .. offsets_[i+1])
+  std::vector<std::uint32_t> neighbours_;   // j > i, ascending within a row
+  std::vector<contact::ContactHistory> history_;
+  std::vector<Vec3> reference_;             // positions at the last build
+  double skin_ = 0.0;
+  std::size_t builds_ = 0;
+};
+
+}  // namespace calbench::dem::neighbour

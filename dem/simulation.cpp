@@ -1,0 +1,491 @@
+#include "dem/simulation.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "dem/bytes.hpp"
+#include "dem/integrate/time_step.hpp"
+
+namespace calbench::dem {
+namespace {
+
+// Rotation of a free rigid body by the flow of H_k = L_k^2 / (2 I_k) for `dt`: a turn about body
+// axis k by dt L_k / I_k; in body axes the (space-fixed) momentum turns the other way.
+void rotate_about_body_axis(int k, double dt, Quaternion& q, Vec3& body_momentum, const Vec3& inertia) {
+  const double angle = dt * body_momentum[k] / inertia[k];
+  if (angle == 0.0) return;
+  const Eigen::AngleAxisd turn(angle, Vec3::Unit(k));
+  q = q * Quaternion(turn);
+  body_momentum = turn.inverse() * body_momentum;
+}
+
+double rolling_inertia_of(double mass, double radius) { return 1.4 * mass * radius * radius; }
+
+}  // namespace
+
+Simulation::Simulation(material::PairTable table, contact::ContactLaw law)
+    : table_(std::move(table)), law_(std::move(law)) {
+  table_.finalise();
+}
+
+void Simulation::set_threads(int threads) {
+  if (threads < 1) throw std::invalid_argument("threads = " + std::to_string(threads) + ": expected at least 1");
+  threads_ = threads;
+  buffers_.clear();
+}
+
+std::size_t Simulation::add_sphere(const Vec3& position, double radius, int material, const Vec3& velocity,
+                                   const Vec3& angular_velocity) {
+  if (!(radius > 0)) throw std::invalid_argument("sphere radius " + std::to_string(radius) + " m must be positive");
+  if (material < 0 || material >= table_.material_count())
+    throw std::invalid_argument("sphere material index " + std::to_string(material) + " is not in the pair table");
+  const double mass = table_.material(material).density * 4.0 / 3.0 * M_PI * radius * radius * radius;
+  const auto i = spheres_.add(position, velocity, angular_velocity, radius, mass, 0.4 * mass * radius * radius,
+                              material, -1, next_id_++);
+  body_offset_.push_back(Vec3::Zero());
+  for (auto& h : wall_history_) h.emplace_back();
+  forces_valid_ = false;
+  return i;
+}
+
+std::size_t Simulation::add_clump(const clump::ClumpShape& shape, int material, const Vec3& position,
+                                  const Quaternion& orientation, const Vec3& velocity, const Vec3& angular_velocity) {
+  if (material < 0 || material >= table_.material_count())
+    throw std::invalid_argument("clump material index " + std::to_string(material) + " is not in the pair table");
+  return add_clump(shape, clump::mass_properties(shape, table_.material(material).density), material, position,
+                   orientation, velocity, angular_velocity);
+}
+
+std::size_t Simulation::add_clump(const clump::ClumpShape& shape, const clump::MassProperties& properties, int material,
+                                  const Vec3& position, const Quaternion& orientation, const Vec3& velocity,
+                                  const Vec3& angular_velocity) {
+  const std::size_t c = clumps_.size();
+  // Body axes are the principal axes; the user's orientation turns the shape frame.
+  const Quaternion body_to_space = (orientation * Quaternion(properties.principal_axes)).normalized();
+  const Vec3 principal = properties.principal_moments;
+  clumps_.position.push_back(position);
+  clumps_.velocity.push_back(velocity);
+  clumps_.orientation.push_back(body_to_space);
+  clumps_.body_angular_momentum.push_back(principal.cwiseProduct(body_to_space.conjugate() * angular_velocity));
+  clumps_.principal_inertia.push_back(principal);
+  clumps_.mass.push_back(properties.mass);
+  clumps_.force.push_back(Vec3::Zero());
+  clumps_.torque.push_back(Vec3::Zero());
+  clumps_.first_sphere.push_back(static_cast<std::uint32_t>(spheres_.size()));
+  clumps_.sphere_count.push_back(static_cast<std::uint32_t>(shape.radii.size()));
+  const Mat3 to_body = properties.principal_axes.transpose();
+  for (std::size_t k = 0; k < shape.radii.size(); ++k) {
+    const Vec3 offset = to_body * (shape.centres[k] - properties.centre);
+    spheres_.add(position + body_to_space * offset, velocity, angular_velocity, shape.radii[k], properties.mass,
+                 properties.principal_moments.mean(), material, static_cast<int>(c), next_id_++);
+    body_offset_.push_back(offset);
+    for (auto& h : wall_history_) h.emplace_back();
+  }
+  update_clump_members();
+  forces_valid_ = false;
+  return c;
+}
+
+std::size_t Simulation::add_wall(const walls::Wall& wall) {
+  if (wall.material < 0 || wall.material >= table_.material_count())
+    throw std::invalid_argument("wall material index " + std::to_string(wall.material) + " is not in the pair table");
+  walls_.push_back(wall);
+  wall_history_.emplace_back(spheres_.size());
+  wall_force_.push_back(Vec3::Zero());
+  wall_torque_.push_back(Vec3::Zero());
+  forces_valid_ = false;
+  return walls_.size() - 1;
+}
+
+std::size_t Simulation::body_count() const {
+  std::size_t free = 0;
+  for (int b : spheres_.body) free += b < 0;
+  return free + clumps_.size();
+}
+
+double Simulation::rayleigh_time() const {
+  double smallest = INFINITY;
+  for (std::size_t i = 0; i < spheres_.size(); ++i) {
+    const auto& m = table_.material(spheres_.material[i]);
+    smallest = std::min(smallest, integrate::rayleigh_time(spheres_.radius[i], m.density, m.shear_modulus(),
+                                                           m.poisson_ratio));
+  }
+  return smallest;
+}
+
+void Simulation::update_clump_members() {
+  for (std::size_t c = 0; c < clumps_.size(); ++c) {
+    const Mat3 rotation = clumps_.orientation[c].toRotationMatrix();
+    const Vec3 omega = clumps_.angular_velocity(c);
+    for (std::uint32_t k = 0; k < clumps_.sphere_count[c]; ++k) {
+      const std::size_t s = clumps_.first_sphere[c] + k;
+      const Vec3 arm = rotation * body_offset_[s];
+      spheres_.position[s] = clumps_.position[c] + arm;
+      spheres_.velocity[s] = clumps_.velocity[c] + omega.cross(arm);
+      spheres_.angular_velocity[s] = omega;
+    }
+  }
+}
+
+void Simulation::kick(double half_dt) {
+  const std::size_t n = spheres_.size();
+  auto& s = spheres_;
+#pragma omp parallel for schedule(static) num_threads(threads_)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (s.body[i] >= 0) continue;
+    s.velocity[i] += half_dt * (s.force[i] / s.mass[i] + gravity_);
+    s.angular_velocity[i] += (half_dt / s.inertia[i]) * s.torque[i];
+  }
+  for (std::size_t c = 0; c < clumps_.size(); ++c) {
+    clumps_.velocity[c] += half_dt * (clumps_.force[c] / clumps_.mass[c] + gravity_);
+    clumps_.body_angular_momentum[c] += half_dt * (clumps_.orientation[c].conjugate() * clumps_.torque[c]);
+  }
+}
+
+void Simulation::drift(double dt) {
+  const std::size_t n = spheres_.size();
+  auto& s = spheres_;
+#pragma omp parallel for schedule(static) num_threads(threads_)
+  for (std::size_t i = 0; i < n; ++i)
+    if (s.body[i] < 0) s.position[i] += dt * s.velocity[i];
+  // Symmetric splitting of the free rotor (Dullweber, Leimkuhler, McLachlan 1997, the
+  // "NO_SQUISH" family): symplectic, |L| exact, energy error bounded, correct for any inertia.
+  for (std::size_t c = 0; c < clumps_.size(); ++c) {
+    clumps_.position[c] += dt * clumps_.velocity[c];
+    Quaternion& q = clumps_.orientation[c];
+    Vec3& momentum = clumps_.body_angular_momentum[c];
+    const Vec3& inertia = clumps_.principal_inertia[c];
+    rotate_about_body_axis(0, 0.5 * dt, q, momentum, inertia);
+    rotate_about_body_axis(1, 0.5 * dt, q, momentum, inertia);
+    rotate_about_body_axis(2, dt, q, momentum, inertia);
+    rotate_about_body_axis(1, 0.5 * dt, q, momentum, inertia);
+    rotate_about_body_axis(0, 0.5 * dt, q, momentum, inertia);
+    q.normalize();
+  }
+}
+
+void Simulation::step() {
+  if (!forces_valid_) compute_forces();
+  const double dt = time_step_;
+  kick(0.5 * dt);
+  drift(dt);
+  update_clump_members();
+  for (auto& w : walls_) w.advance(time_, dt);
+  time_ += dt;
+  ++step_count_;
+  compute_forces();
+  kick(0.5 * dt);
+  update_clump_members();
+}
+
+void Simulation::compute_forces() {
+  auto& s = spheres_;
+  const std::size_t n = s.size();
+  const std::size_t wall_count = walls_.size();
+  if (n > 0 && skin_ < 0) skin_ = 0.1 * *std::max_element(s.radius.begin(), s.radius.end());
+  if (neighbours_.needs_rebuild(s.position)) neighbours_.build(s.position, s.radius, s.body, skin_, threads_);
+  buffers_.resize(threads_);
+  const auto& offsets = neighbours_.offsets();
+  const auto& list = neighbours_.neighbours();
+  auto& history = neighbours_.history();
+  const double dt = time_step_;
+  const double t_now = time_;
+
+#pragma omp parallel num_threads(threads_)
+  {
+    ThreadBuffer& buffer = buffers_[omp_get_thread_num()];
+    buffer.force.assign(n, Vec3::Zero());
+    buffer.torque.assign(n, Vec3::Zero());
+    buffer.wall_force.assign(wall_count, Vec3::Zero());
+    buffer.wall_torque.assign(wall_count, Vec3::Zero());
+    buffer.contacts = 0;
+    buffer.wall_contacts = 0;
+    Vec3* force = buffer.force.data();
+    Vec3* torque = buffer.torque.data();
+
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3 xi = s.position[i];
+      const double ri = s.radius[i];
+      for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k) {
+        const std::uint32_t j = list[k];
+        const Vec3 d = xi - s.position[j];
+        const double rj = s.radius[j];
+        const double reach = ri + rj;
+        const double distance_sq = d.squaredNorm();
+        contact::ContactHistory& h = history[k];
+        if (distance_sq >= reach * reach) {
+          h = contact::ContactHistory{};
+          continue;
+        }
+        const double distance = std::sqrt(distance_sq);
+        const Vec3 normal = d / distance;
+        const double overlap = reach - distance;
+        const double arm_i = ri - 0.5 * overlap, arm_j = rj - 0.5 * overlap;
+        const Vec3 relative_velocity = s.velocity[i] - s.velocity[j] -
+                                       (arm_i * s.angular_velocity[i] + arm_j * s.angular_velocity[j]).cross(normal);
+        const double mi = s.mass[i], mj = s.mass[j];
+        const double rolling_i = rolling_inertia_of(mi, ri), rolling_j = rolling_inertia_of(mj, rj);
+        const contact::ContactInput in{overlap,
+                                       normal,
+                                       relative_velocity,
+                                       s.angular_velocity[i] - s.angular_velocity[j],
+                                       ri * rj / reach,
+                                       mi * mj / (mi + mj),
+                                       ri,
+                                       rj,
+                                       rolling_i * rolling_j / (rolling_i + rolling_j),
+                                       dt,
+                                       &table_.pair(s.material[i], s.material[j])};
+        const contact::ContactOutput out = law_.evaluate(in, h);
+        const Vec3 f = out.normal_force * normal + out.tangential_force;
+        const Vec3 normal_cross_tangential = normal.cross(out.tangential_force);
+        force[i] += f;
+        force[j] -= f;
+        torque[i] += out.rolling_torque_i - arm_i * normal_cross_tangential;
+        torque[j] += out.rolling_torque_j - arm_j * normal_cross_tangential;
+        ++buffer.contacts;
+      }
+    }
+
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
+      for (const auto& b : buffers_) {
+        f += b.force[i];
+        tq += b.torque[i];
+      }
+      const double ri = s.radius[i];
+      for (std::size_t w = 0; w < wall_count; ++w) {
+        const walls::Wall& wall = walls_[w];
+        contact::ContactHistory& h = wall_history_[w][i];
+        bool touching = false;
+        const int elements = walls::element_count(wall);
+        for (int e = 0; e < elements; ++e) {
+          const auto c = walls::closest_contact(wall, e, s.position[i], ri);
+          if (!c) continue;
+          touching = true;
+          const double arm = ri - c->overlap;
+          const Vec3 relative_velocity =
+              s.velocity[i] - arm * s.angular_velocity[i].cross(c->normal) - wall.velocity_at(c->point, t_now);
+          const contact::ContactInput in{c->overlap,
+                                         c->normal,
+                                         relative_velocity,
+                                         s.angular_velocity[i] - wall.angular_velocity(t_now),
+                                         ri,
+                                         s.mass[i],
+                                         ri,
+                                         0.0,
+                                         rolling_inertia_of(s.mass[i], ri),
+                                         dt,
+                                         &table_.pair(s.material[i], wall.material)};
+          const contact::ContactOutput out = law_.evaluate(in, h);
+          const Vec3 fw = out.normal_force * c->normal + out.tangential_force;
+          f += fw;
+          tq += out.rolling_torque_i - arm * c->normal.cross(out.tangential_force);
+          buffer.wall_force[w] -= fw;
+          buffer.wall_torque[w] += (c->point - wall.motion.rotation_centre - wall.translation).cross(-fw) +
+                                   out.rolling_torque_j;
+          ++buffer.wall_contacts;
+        }
+        if (!touching) h = contact::ContactHistory{};
+      }
+      s.force[i] = f;
+      s.torque[i] = tq;
+    }
+  }
+
+  pair_contacts_ = wall_contacts_ = 0;
+  for (std::size_t w = 0; w < wall_count; ++w) wall_force_[w] = wall_torque_[w] = Vec3::Zero();
+  for (const auto& b : buffers_) {
+    pair_contacts_ += b.contacts;
+    wall_contacts_ += b.wall_contacts;
+    for (std::size_t w = 0; w < wall_count; ++w) {
+      wall_force_[w] += b.wall_force[w];
+      wall_torque_[w] += b.wall_torque[w];
+    }
+  }
+  for (std::size_t c = 0; c < clumps_.size(); ++c) {
+    Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
+    for (std::uint32_t k = 0; k < clumps_.sphere_count[c]; ++k) {
+      const std::size_t m = clumps_.first_sphere[c] + k;
+      f += s.force[m];
+      tq += s.torque[m] + (s.position[m] - clumps_.position[c]).cross(s.force[m]);
+    }
+    clumps_.force[c] = f;
+    clumps_.torque[c] = tq;
+  }
+  forces_valid_ = true;
+}
+
+double Simulation::translational_kinetic_energy() const {
+  double energy = 0.0;
+  for (std::size_t i = 0; i < spheres_.size(); ++i)
+    if (spheres_.body[i] < 0) energy += 0.5 * spheres_.mass[i] * spheres_.velocity[i].squaredNorm();
+  for (std::size_t c = 0; c < clumps_.size(); ++c) energy += 0.5 * clumps_.mass[c] * clumps_.velocity[c].squaredNorm();
+  return energy;
+}
+
+double Simulation::kinetic_energy() const {
+  double energy = translational_kinetic_energy();
+  for (std::size_t i = 0; i < spheres_.size(); ++i)
+    if (spheres_.body[i] < 0) energy += 0.5 * spheres_.inertia[i] * spheres_.angular_velocity[i].squaredNorm();
+  for (std::size_t c = 0; c < clumps_.size(); ++c)
+    energy += 0.5 * clumps_.body_angular_momentum[c].cwiseAbs2().cwiseQuotient(clumps_.principal_inertia[c]).sum();
+  return energy;
+}
+
+double Simulation::coordination_number() const {
+  return spheres_.size() == 0 ? 0.0 : 2.0 * static_cast<double>(pair_contacts_) / static_cast<double>(spheres_.size());
+}
+
+std::size_t Simulation::remove_outside(const Box& box) {
+  const std::size_t n = spheres_.size();
+  std::vector<char> keep(n, 1);
+  std::vector<char> keep_clump(clumps_.size(), 1);
+  std::size_t removed = 0;
+  for (std::size_t c = 0; c < clumps_.size(); ++c)
+    if (!box.contains(clumps_.position[c])) {
+      keep_clump[c] = 0;
+      ++removed;
+    }
+  for (std::size_t i = 0; i < n; ++i) {
+    const int b = spheres_.body[i];
+    keep[i] = b >= 0 ? keep_clump[b] : box.contains(spheres_.position[i]);
+    if (b < 0 && !keep[i]) ++removed;
+  }
+  if (removed == 0) return 0;
+  std::vector<long> clump_map(clumps_.size(), -1);
+  ClumpStore kept;
+  for (std::size_t c = 0; c < clumps_.size(); ++c) {
+    if (!keep_clump[c]) continue;
+    clump_map[c] = static_cast<long>(kept.size());
+    kept.position.push_back(clumps_.position[c]);
+    kept.velocity.push_back(clumps_.velocity[c]);
+    kept.orientation.push_back(clumps_.orientation[c]);
+    kept.body_angular_momentum.push_back(clumps_.body_angular_momentum[c]);
+    kept.principal_inertia.push_back(clumps_.principal_inertia[c]);
+    kept.mass.push_back(clumps_.mass[c]);
+    kept.force.push_back(clumps_.force[c]);
+    kept.torque.push_back(clumps_.torque[c]);
+    kept.first_sphere.push_back(clumps_.first_sphere[c]);
+    kept.sphere_count.push_back(clumps_.sphere_count[c]);
+  }
+  const std::vector<long> map = spheres_.compact(keep);
+  for (auto& b : spheres_.body) b = b >= 0 ? static_cast<int>(clump_map[b]) : -1;
+  for (auto& first : kept.first_sphere) first = static_cast<std::uint32_t>(map[first]);
+  clumps_ = std::move(kept);
+  std::vector<Vec3> offsets(spheres_.size());
+  for (std::size_t i = 0; i < n; ++i)
+    if (map[i] >= 0) offsets[map[i]] = body_offset_[i];
+  body_offset_ = std::move(offsets);
+  for (auto& h : wall_history_) {
+    std::vector<contact::ContactHistory> kept_history(spheres_.size());
+    for (std::size_t i = 0; i < n; ++i)
+      if (map[i] >= 0) kept_history[map[i]] = h[i];
+    h = std::move(kept_history);
+  }
+  neighbours_.remap(map);
+  forces_valid_ = false;
+  return removed;
+}
+
+std::vector<std::uint8_t> Simulation::save_state() const {
+  ByteWriter out;
+  out.put<std::uint32_t>(0x44454D31);  // "DEM1"
+  out.put(time_);
+  out.put(step_count_);
+  out.put(next_id_);
+  out.put(skin_);
+  out.put(forces_valid_);
+  const auto& s = spheres_;
+  out.put_vector(s.position);
+  out.put_vector(s.velocity);
+  out.put_vector(s.angular_velocity);
+  out.put_vector(s.force);
+  out.put_vector(s.torque);
+  out.put_vector(s.radius);
+  out.put_vector(s.mass);
+  out.put_vector(s.inertia);
+  out.put_vector(s.material);
+  out.put_vector(s.body);
+  out.put_vector(s.id);
+  out.put_vector(body_offset_);
+  const auto& c = clumps_;
+  out.put_vector(c.position);
+  out.put_vector(c.velocity);
+  out.put_vector(c.orientation);
+  out.put_vector(c.body_angular_momentum);
+  out.put_vector(c.principal_inertia);
+  out.put_vector(c.mass);
+  out.put_vector(c.force);
+  out.put_vector(c.torque);
+  out.put_vector(c.first_sphere);
+  out.put_vector(c.sphere_count);
+  out.put<std::uint64_t>(walls_.size());
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    out.put(walls_[w].translation);
+    out.put(walls_[w].rotation);
+    out.put_vector(wall_history_[w]);
+  }
+  out.put_vector(wall_force_);
+  out.put_vector(wall_torque_);
+  out.put(pair_contacts_);
+  out.put(wall_contacts_);
+  neighbours_.save(out);
+  return out.take();
+}
+
+void Simulation::load_state(const std::vector<std::uint8_t>& bytes) {
+  ByteReader in(bytes);
+  if (in.get<std::uint32_t>() != 0x44454D31) throw std::invalid_argument("checkpoint: not a calbench DEM state");
+  time_ = in.get<double>();
+  step_count_ = in.get<std::uint64_t>();
+  next_id_ = in.get<std::uint64_t>();
+  skin_ = in.get<double>();
+  forces_valid_ = in.get<bool>();
+  auto& s = spheres_;
+  s.position = in.get_vector<Vec3>();
+  s.velocity = in.get_vector<Vec3>();
+  s.angular_velocity = in.get_vector<Vec3>();
+  s.force = in.get_vector<Vec3>();
+  s.torque = in.get_vector<Vec3>();
+  s.radius = in.get_vector<double>();
+  s.mass = in.get_vector<double>();
+  s.inertia = in.get_vector<double>();
+  s.material = in.get_vector<int>();
+  s.body = in.get_vector<int>();
+  s.id = in.get_vector<std::uint64_t>();
+  body_offset_ = in.get_vector<Vec3>();
+  auto& c = clumps_;
+  c.position = in.get_vector<Vec3>();
+  c.velocity = in.get_vector<Vec3>();
+  c.orientation = in.get_vector<Quaternion>();
+  c.body_angular_momentum = in.get_vector<Vec3>();
+  c.principal_inertia = in.get_vector<Vec3>();
+  c.mass = in.get_vector<double>();
+  c.force = in.get_vector<Vec3>();
+  c.torque = in.get_vector<Vec3>();
+  c.first_sphere = in.get_vector<std::uint32_t>();
+  c.sphere_count = in.get_vector<std::uint32_t>();
+  const auto wall_count = in.get<std::uint64_t>();
+  if (wall_count != walls_.size())
+    throw std::invalid_argument("checkpoint: the state has " + std::to_string(wall_count) +
+                                " walls but this simulation has " + std::to_string(walls_.size()));
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    walls_[w].translation = in.get<Vec3>();
+    walls_[w].rotation = in.get<Quaternion>();
+    wall_history_[w] = in.get_vector<contact::ContactHistory>();
+  }
+  wall_force_ = in.get_vector<Vec3>();
+  wall_torque_ = in.get_vector<Vec3>();
+  pair_contacts_ = in.get<std::size_t>();
+  wall_contacts_ = in.get<std::size_t>();
+  neighbours_.load(in);
+  if (!in.done()) throw std::invalid_argument("checkpoint: trailing bytes after the state");
+}
+
+}  // namespace calbench::dem

@@ -1,0 +1,145 @@
+#pragma once
+// The DEM core's one object: spheres (free or grouped into rigid clumps), walls, a pair table and
+// a contact law, advanced by velocity Verlet. A lab test builds one, fills it, runs it in chunks
+// and reads probes between chunks. It knows no file format: scenarios are read in bench/.
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "dem/clump/mass_properties.hpp"
+#include "dem/contact/contact_law.hpp"
+#include "dem/material/material.hpp"
+#include "dem/neighbour/verlet_list.hpp"
+#include "dem/particles/spheres.hpp"
+#include "dem/walls/wall.hpp"
+
+namespace calbench::dem {
+
+/// Rigid clumps in structure-of-arrays form. Orientation maps body (principal) axes to space;
+/// angular momentum is kept in body axes, which is what the rotation splitting advances.
+struct ClumpStore {
+  std::vector<Vec3> position;                  ///< [m] centre of mass
+  std::vector<Vec3> velocity;                  ///< [m/s]
+  std::vector<Quaternion> orientation;         ///< body -> space
+  std::vector<Vec3> body_angular_momentum;     ///< [kg m^2/s] in body axes
+  std::vector<Vec3> principal_inertia;         ///< [kg m^2]
+  std::vector<double> mass;                    ///< [kg]
+  std::vector<Vec3> force, torque;             ///< [N], [N m] about the centre, space axes
+  std::vector<std::uint32_t> first_sphere, sphere_count;
+  std::size_t size() const { return mass.size(); }
+  Vec3 angular_velocity(std::size_t c) const {
+    return orientation[c] * body_angular_momentum[c].cwiseQuotient(principal_inertia[c]);
+  }
+};
+
+/// Axis-aligned box [lo, hi].
+struct Box {
+  Vec3 lo, hi;
+  bool contains(const Vec3& x) const { return (x.array() >= lo.array()).all() && (x.array() <= hi.array()).all(); }
+};
+
+class Simulation {
+ public:
+  /// The table is finalised here (throws std::invalid_argument naming a missing pair).
+  Simulation(material::PairTable table, contact::ContactLaw law);
+
+  // Setup -------------------------------------------------------------------------------
+  void set_gravity(const Vec3& g) { gravity_ = g; }         ///< [m/s^2]
+  void set_time_step(double dt) { time_step_ = dt; }       ///< [s]; see integrate/time_step.hpp
+  void set_skin(double skin) { skin_ = skin; neighbours_.invalidate(); }  ///< [m] Verlet skin
+  void set_threads(int threads);                            ///< OpenMP threads for this object
+  /// Adds a free sphere of the material's density; returns its index.
+  std::size_t add_sphere(const Vec3& position, double radius, int material, const Vec3& velocity = Vec3::Zero(),
+                         const Vec3& angular_velocity = Vec3::Zero());
+  /// Adds a rigid clump of `shape` (sphere centres in the shape frame), its mass properties
+  /// from the union of the spheres; the shape's centre of mass goes to `position`, its axes are
+  /// turned by `orientation`. Returns the clump index.
+  std::size_t add_clump(const clump::ClumpShape& shape, int material, const Vec3& position,
+                        const Quaternion& orientation = Quaternion::Identity(), const Vec3& velocity = Vec3::Zero(),
+                        const Vec3& angular_velocity = Vec3::Zero());
+  std::size_t add_clump(const clump::ClumpShape& shape, const clump::MassProperties& properties, int material,
+                        const Vec3& position, const Quaternion& orientation, const Vec3& velocity,
+                        const Vec3& angular_velocity);
+  std::size_t add_wall(const walls::Wall& wall);
+
+  /// Removes free spheres and whole clumps whose centre lies outside `box`; returns how many
+  /// bodies were removed.
+  std::size_t remove_outside(const Box& box);
+
+  // Running ------------------------------------------------------------------------------
+  /// Smallest Rayleigh time over all spheres (their radius and material).
+  double rayleigh_time() const;
+  /// One velocity-Verlet step: half kick, drift (and rotate clumps), move walls, rebuild the
+  /// neighbour list if needed, forces, half kick.
+  void step();
+  void run(std::size_t steps) { for (std::size_t s = 0; s < steps; ++s) step(); }
+  /// Computes forces for the current state without moving anything (called by the first step).
+  void compute_forces();
+
+  // State and probes -----------------------------------------------------------------------
+  double time() const { return time_; }
+  std::uint64_t step_count() const { return step_count_; }
+  double time_step() const { return time_step_; }
+  const particles::SphereStore& spheres() const { return spheres_; }
+  particles::SphereStore& spheres() { return spheres_; }
+  const ClumpStore& clumps() const { return clumps_; }
+  ClumpStore& clumps() { return clumps_; }
+  const std::vector<walls::Wall>& walls() const { return walls_; }
+  std::vector<walls::Wall>& walls() { return walls_; }
+  const material::PairTable& pair_table() const { return table_; }
+  const contact::ContactLaw& law() const { return law_; }
+  std::size_t body_count() const;  ///< free spheres + clumps
+
+  double kinetic_energy() const;             ///< [J] translational + rotational, all bodies
+  double translational_kinetic_energy() const;
+  /// Force and torque (about the wall's current rotation centre) the particles exert on wall w,
+  /// from the last force evaluation.
+  Vec3 wall_force(std::size_t w) const { return wall_force_.at(w); }
+  Vec3 wall_torque(std::size_t w) const { return wall_torque_.at(w); }
+  std::size_t pair_contact_count() const { return pair_contacts_; }
+  std::size_t wall_contact_count() const { return wall_contacts_; }
+  /// Mean number of sphere-sphere contacts per sphere, 2 C / N.
+  double coordination_number() const;
+  std::size_t neighbour_list_builds() const { return neighbours_.builds(); }
+
+  /// The whole dynamic state (bodies, walls' poses, contact histories, neighbour list, forces)
+  /// as bytes; load_state() on a Simulation built with the same table, law and walls continues
+  /// the run bit for bit.
+  std::vector<std::uint8_t> save_state() const;
+  void load_state(const std::vector<std::uint8_t>& bytes);
+
+ private:
+  void kick(double half_dt);
+  void drift(double dt);
+  void update_clump_members();
+  std::uint64_t next_id_ = 0;
+
+  material::PairTable table_;
+  contact::ContactLaw law_;
+  particles::SphereStore spheres_;
+  ClumpStore clumps_;
+  std::vector<Vec3> body_offset_;  // per sphere, in its clump's body axes (zero when free)
+  std::vector<walls::Wall> walls_;
+  std::vector<std::vector<contact::ContactHistory>> wall_history_;  // [wall][sphere]
+  neighbour::VerletList neighbours_;
+
+  Vec3 gravity_ = Vec3(0, 0, -9.81);
+  double time_step_ = 1e-6;
+  double skin_ = -1.0;  // negative: 0.1 of the largest radius
+  int threads_ = 1;
+  double time_ = 0.0;
+  std::uint64_t step_count_ = 0;
+  bool forces_valid_ = false;
+
+  struct ThreadBuffer {
+    std::vector<Vec3> force, torque;
+    std::vector<Vec3> wall_force, wall_torque;
+    std::size_t contacts = 0, wall_contacts = 0;
+  };
+  std::vector<ThreadBuffer> buffers_;
+  std::vector<Vec3> wall_force_, wall_torque_;
+  std::size_t pair_contacts_ = 0, wall_contacts_ = 0;
+};
+
+}  // namespace calbench::dem
