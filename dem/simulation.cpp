@@ -133,7 +133,7 @@ void Simulation::update_clump_members() {
 void Simulation::kick(double half_dt) {
   const std::size_t n = spheres_.size();
   auto& s = spheres_;
-#pragma omp parallel for schedule(static) num_threads(threads_)
+#pragma omp parallel for schedule(static) num_threads(threads_) if (n > 4096)
   for (std::size_t i = 0; i < n; ++i) {
     if (s.body[i] >= 0) continue;
     s.velocity[i] += half_dt * (s.force[i] / s.mass[i] + gravity_);
@@ -148,7 +148,7 @@ void Simulation::kick(double half_dt) {
 void Simulation::drift(double dt) {
   const std::size_t n = spheres_.size();
   auto& s = spheres_;
-#pragma omp parallel for schedule(static) num_threads(threads_)
+#pragma omp parallel for schedule(static) num_threads(threads_) if (n > 4096)
   for (std::size_t i = 0; i < n; ++i)
     if (s.body[i] < 0) s.position[i] += dt * s.velocity[i];
   // Symmetric splitting of the free rotor (Dullweber, Leimkuhler, McLachlan 1997, the
@@ -186,16 +186,21 @@ void Simulation::compute_forces() {
   const std::size_t n = s.size();
   const std::size_t wall_count = walls_.size();
   if (n > 0 && skin_ < 0) skin_ = 0.1 * *std::max_element(s.radius.begin(), s.radius.end());
-  if (neighbours_.needs_rebuild(s.position)) neighbours_.build(s.position, s.radius, s.body, skin_, threads_);
-  buffers_.resize(threads_);
+  if (neighbours_.needs_rebuild(s.position, threads_)) neighbours_.build(s.position, s.radius, s.body, skin_, threads_);
+  // Small systems run on one thread: a parallel region costs more than their whole step.
+  const int team = n >= 256 ? threads_ : 1;
+  buffers_.resize(team);
+  std::size_t team_size = 1;
   const auto& offsets = neighbours_.offsets();
   const auto& list = neighbours_.neighbours();
   auto& history = neighbours_.history();
   const double dt = time_step_;
   const double t_now = time_;
 
-#pragma omp parallel num_threads(threads_)
+#pragma omp parallel num_threads(team)
   {
+#pragma omp single
+    team_size = static_cast<std::size_t>(omp_get_num_threads());
     ThreadBuffer& buffer = buffers_[omp_get_thread_num()];
     buffer.force.assign(n, Vec3::Zero());
     buffer.torque.assign(n, Vec3::Zero());
@@ -254,9 +259,9 @@ void Simulation::compute_forces() {
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
-      for (const auto& b : buffers_) {
-        f += b.force[i];
-        tq += b.torque[i];
+      for (std::size_t b = 0; b < team_size; ++b) {
+        f += buffers_[b].force[i];
+        tq += buffers_[b].torque[i];
       }
       const double ri = s.radius[i];
       for (std::size_t w = 0; w < wall_count; ++w) {
@@ -300,7 +305,8 @@ void Simulation::compute_forces() {
 
   pair_contacts_ = wall_contacts_ = 0;
   for (std::size_t w = 0; w < wall_count; ++w) wall_force_[w] = wall_torque_[w] = Vec3::Zero();
-  for (const auto& b : buffers_) {
+  for (std::size_t t = 0; t < team_size; ++t) {
+    const ThreadBuffer& b = buffers_[t];
     pair_contacts_ += b.contacts;
     wall_contacts_ += b.wall_contacts;
     for (std::size_t w = 0; w < wall_count; ++w) {

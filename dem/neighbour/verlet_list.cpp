@@ -79,7 +79,7 @@ void VerletList::build(const std::vector<Vec3>& position, const std::vector<doub
       return (position[i] - position[j]).squaredNorm() < reach * reach;
     };
     std::vector<std::uint32_t> count(n, 0);
-#pragma omp parallel for schedule(static) num_threads(threads)
+#pragma omp parallel for schedule(static) num_threads(threads) if (n > 4096)
     for (std::size_t i = 0; i < n; ++i) {
       std::uint32_t c = 0;
       grid.for_each_near(position[i], [&](std::uint32_t j) { c += accept(i, j); });
@@ -87,7 +87,7 @@ void VerletList::build(const std::vector<Vec3>& position, const std::vector<doub
     }
     for (std::size_t i = 0; i < n; ++i) offsets[i + 1] = offsets[i] + count[i];
     neighbours.resize(offsets[n]);
-#pragma omp parallel for schedule(static) num_threads(threads)
+#pragma omp parallel for schedule(static) num_threads(threads) if (n > 4096)
     for (std::size_t i = 0; i < n; ++i) {
       std::uint32_t k = offsets[i];
       grid.for_each_near(position[i], [&](std::uint32_t j) {
@@ -99,7 +99,7 @@ void VerletList::build(const std::vector<Vec3>& position, const std::vector<doub
   // Carry the history of pairs that were listed before (rows are sorted, so a merge finds them).
   std::vector<contact::ContactHistory> history(neighbours.size());
   const std::size_t old_rows = offsets_.size() - 1;
-#pragma omp parallel for schedule(static) num_threads(threads)
+#pragma omp parallel for schedule(static) num_threads(threads) if (n > 4096)
   for (std::size_t i = 0; i < std::min(n, old_rows); ++i) {
     std::uint32_t a = offsets_[i];
     const std::uint32_t a_end = offsets_[i + 1];
@@ -113,12 +113,12 @@ void VerletList::build(const std::vector<Vec3>& position, const std::vector<doub
   history_ = std::move(history);
 }
 
-bool VerletList::needs_rebuild(const std::vector<Vec3>& position) const {
+bool VerletList::needs_rebuild(const std::vector<Vec3>& position, int threads) const {
   if (reference_.size() != position.size()) return true;
   const double limit_sq = 0.25 * skin_ * skin_;
   const std::size_t n = position.size();
   bool moved = false;
-#pragma omp parallel for schedule(static) reduction(|| : moved)
+#pragma omp parallel for schedule(static) reduction(|| : moved) num_threads(threads) if (n > 4096)
   for (std::size_t i = 0; i < n; ++i) moved = moved || (position[i] - reference_[i]).squaredNorm() > limit_sq;
   return moved;
 }

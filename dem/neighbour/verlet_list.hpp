@@ -19,7 +19,7 @@ class VerletList {
              double skin, int threads);
 
   /// True when some sphere moved more than skin/2 since the last build (or the count changed).
-  bool needs_rebuild(const std::vector<Vec3>& position) const;
+  bool needs_rebuild(const std::vector<Vec3>& position, int threads) const;
 
   /// Remaps indices after spheres were removed (old-to-new, -1 removed); keeps the histories.
   void remap(const std::vector<long>& old_to_new);
