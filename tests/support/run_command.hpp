@@ -1,0 +1,64 @@
+#pragma once
+// Runs the calbench program (or any command) in a shell for [cli] tests: its standard output,
+// standard error and exit status.
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace calbench::test {
+
+struct CommandResult {
+  int status = -1;  ///< exit status, or -1 if the process did not exit normally
+  std::string out;  ///< standard output
+  std::string err;  ///< standard error
+};
+
+/// Runs `arguments` appended to the calbench executable's path (CALBENCH_EXE).
+inline CommandResult run_calbench(const std::string& arguments) {
+  namespace fs = std::filesystem;
+  static int counter = 0;
+  const fs::path err_file =
+      fs::temp_directory_path() / ("calbench_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + ".err");
+  const std::string command = std::string(CALBENCH_EXE) + " " + arguments + " 2>" + err_file.string();
+  CommandResult r;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buffer{};
+  std::size_t n = 0;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.out.append(buffer.data(), n);
+  const int status = ::pclose(pipe);
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(err_file);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  r.err = ss.str();
+  std::error_code ec;
+  fs::remove(err_file, ec);
+  return r;
+}
+
+/// A fresh, empty temporary folder, removed when the object goes out of scope.
+struct TemporaryFolder {
+  std::filesystem::path path;
+  TemporaryFolder() {
+    static int counter = 0;
+    path = std::filesystem::temp_directory_path() /
+           ("calbench_test_dir_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+    std::filesystem::remove_all(path);
+    std::filesystem::create_directories(path);
+  }
+  ~TemporaryFolder() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+  TemporaryFolder(const TemporaryFolder&) = delete;
+  TemporaryFolder& operator=(const TemporaryFolder&) = delete;
+};
+
+}  // namespace calbench::test
