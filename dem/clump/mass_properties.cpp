@@ -59,6 +59,8 @@ MassProperties mass_properties(const ClumpShape& shape, double density, int cell
     return finish(volume, density * volume, centre, inertia);
   }
 
+  // Columns along z on an (x, y) grid: in each column the union of the spheres' chords is an
+  // exact union of intervals, integrated exactly in z; only x and y use the midpoint rule.
   Vec3 lo = shape.centres[0], hi = shape.centres[0];
   double smallest = shape.radii[0];
   for (std::size_t k = 0; k < shape.radii.size(); ++k) {
@@ -67,31 +69,57 @@ MassProperties mass_properties(const ClumpShape& shape, double density, int cell
     smallest = std::min(smallest, shape.radii[k]);
   }
   const double h = 2.0 * smallest / cells_per_diameter;
-  const Eigen::Vector3i cells = ((hi - lo) / h).array().ceil().cast<int>();
-  const double dv = h * h * h;
+  const int nx = static_cast<int>(std::ceil((hi.x() - lo.x()) / h));
+  const int ny = static_cast<int>(std::ceil((hi.y() - lo.y()) / h));
+  const double area = h * h;
   double volume = 0.0;
   Vec3 first = Vec3::Zero();
   Mat3 second = Mat3::Zero();  // integral of x x^T
-  for (int iz = 0; iz < cells.z(); ++iz) {
-    for (int iy = 0; iy < cells.y(); ++iy) {
-      double row_volume = 0.0;
-      Vec3 row_first = Vec3::Zero();
-      Mat3 row_second = Mat3::Zero();
-      for (int ix = 0; ix < cells.x(); ++ix) {
-        const Vec3 p = lo + h * Vec3(ix + 0.5, iy + 0.5, iz + 0.5);
-        bool inside = false;
-        for (std::size_t k = 0; k < shape.radii.size() && !inside; ++k)
-          inside = (p - shape.centres[k]).squaredNorm() <= shape.radii[k] * shape.radii[k];
-        if (!inside) continue;
-        row_volume += dv;
-        row_first += dv * p;
-        row_second += dv * p * p.transpose();
+  std::vector<std::pair<double, double>> chords;
+  for (int iy = 0; iy < ny; ++iy) {
+    for (int ix = 0; ix < nx; ++ix) {
+      const double x = lo.x() + h * (ix + 0.5), y = lo.y() + h * (iy + 0.5);
+      chords.clear();
+      for (std::size_t k = 0; k < shape.radii.size(); ++k) {
+        const double dx = x - shape.centres[k].x(), dy = y - shape.centres[k].y();
+        const double half_sq = shape.radii[k] * shape.radii[k] - dx * dx - dy * dy;
+        if (half_sq <= 0.0) continue;
+        const double half = std::sqrt(half_sq);
+        chords.emplace_back(shape.centres[k].z() - half, shape.centres[k].z() + half);
       }
-      volume += row_volume;
-      first += row_first;
-      second += row_second;
+      if (chords.empty()) continue;
+      std::sort(chords.begin(), chords.end());
+      double length = 0.0, z1 = 0.0, z2 = 0.0;  // integrals of 1, z, z^2 over the union
+      auto close = [&](double a, double b) {
+        length += b - a;
+        z1 += 0.5 * (b * b - a * a);
+        z2 += (b * b * b - a * a * a) / 3.0;
+      };
+      double a = chords[0].first, b = chords[0].second;
+      for (std::size_t k = 1; k < chords.size(); ++k) {
+        if (chords[k].first > b) {
+          close(a, b);
+          a = chords[k].first;
+          b = chords[k].second;
+        } else {
+          b = std::max(b, chords[k].second);
+        }
+      }
+      close(a, b);
+      const double cell_spread = h * h / 12.0;  // integral of (x - x_c)^2 over the cell, per area
+      volume += area * length;
+      first += area * Vec3(x * length, y * length, z1);
+      second(0, 0) += area * (x * x + cell_spread) * length;
+      second(1, 1) += area * (y * y + cell_spread) * length;
+      second(2, 2) += area * z2;
+      second(0, 1) += area * x * y * length;
+      second(0, 2) += area * x * z1;
+      second(1, 2) += area * y * z1;
     }
   }
+  second(1, 0) = second(0, 1);
+  second(2, 0) = second(0, 2);
+  second(2, 1) = second(1, 2);
   const Vec3 centre = first / volume;
   const Mat3 central_second = second - volume * centre * centre.transpose();
   const Mat3 inertia = density * (central_second.trace() * Mat3::Identity() - central_second);

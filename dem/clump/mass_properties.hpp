@@ -22,12 +22,12 @@ struct MassProperties {
   Mat3 principal_axes;      ///< columns: principal axes in shape axes (a proper rotation)
 };
 
-/// Overlapping spheres: midpoint rule on a regular grid with `cells_per_diameter` cells across the
-/// smallest diameter (each cell counts fully when its centre lies in some sphere). With the
-/// default 100 the volume and the moments are within 0.1% of the exact values for an
-/// overlapping dumbbell (tests/dem/test_clump.cpp); the error falls roughly as h^2 because the
-/// boundary errors of neighbouring cells largely cancel. Non-overlapping spheres are exact.
-MassProperties mass_properties(const ClumpShape& shape, double density, int cells_per_diameter = 100);
+/// Overlapping spheres: columns along z on an (x, y) grid of `cells_per_diameter` cells across
+/// the smallest diameter; in each column the union of the chords is exact and integrated exactly
+/// in z, so only x and y carry the midpoint-rule error. With the default 200 the volume and the
+/// moments of an overlapping dumbbell are within 2e-4 of the exact values
+/// (tests/dem/test_clump.cpp). Non-overlapping spheres are computed exactly.
+MassProperties mass_properties(const ClumpShape& shape, double density, int cells_per_diameter = 200);
 
 /// Exact volume and centroid of the union of two overlapping spheres (lens subtracted), for
 /// tests and for the common two-sphere clump.
