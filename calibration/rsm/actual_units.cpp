@@ -43,11 +43,14 @@ PolynomialModel to_actual_units(const PolynomialModel& coded, const std::vector<
   PolynomialModel actual;
   for (const auto& f : factors) actual.factor_names.push_back(f.name);
   actual.terms = coded.terms;
-  for (const auto& [powers, coefficient] : sum) {
-    (void)coefficient;
-    Term t{powers};
-    if (std::find(actual.terms.begin(), actual.terms.end(), t) == actual.terms.end()) actual.terms.push_back(t);
+  std::vector<Term> added;
+  for (const auto& entry : sum) {
+    Term t{entry.first};
+    if (std::find(actual.terms.begin(), actual.terms.end(), t) == actual.terms.end()) added.push_back(t);
   }
+  // New terms go after the model's own, lowest order first (the intercept, then main effects, ...).
+  std::stable_sort(added.begin(), added.end(), [](const Term& a, const Term& b) { return a.order() < b.order(); });
+  actual.terms.insert(actual.terms.end(), added.begin(), added.end());
   actual.coefficients.resize(static_cast<Eigen::Index>(actual.terms.size()));
   for (std::size_t t = 0; t < actual.terms.size(); ++t) {
     const auto it = sum.find(actual.terms[t].powers);

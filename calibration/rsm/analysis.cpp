@@ -90,15 +90,22 @@ double round_to(double v, int decimals) { return std::round(v * std::pow(10.0, d
 
 }  // namespace
 
-std::vector<Factor> factors_from_comments(const DataTable& table) {
-  std::vector<Factor> out;
+FileCoding coding_from_comments(const DataTable& table) {
+  FileCoding coding;
+  std::vector<Factor>& out = coding.factors;
+  std::string first_keyword;
   for (std::size_t i = 0; i < table.comments().size(); ++i) {
     std::istringstream in(table.comments()[i]);
     std::string keyword;
     in >> keyword;
-    if (keyword != "factor") continue;
+    if (keyword != "factor" && keyword != "coding") continue;
     const std::string where = table.source() + ":" + std::to_string(table.comment_lines()[i]);
-    const std::string expected = "expected '# factor NAME low=L high=H'";
+    if (first_keyword.empty()) first_keyword = keyword;
+    if (keyword != first_keyword)
+      throw std::invalid_argument(where + ": '# " + keyword + "' after '# " + first_keyword +
+                                  "' lines; a file's columns are either actual ('# factor') or coded ('# coding')");
+    coding.columns_coded = keyword == "coding";
+    const std::string expected = "expected '# " + keyword + " NAME low=L high=H'";
     Factor f;
     if (!(in >> f.name) || f.name.find('=') != std::string::npos)
       throw std::invalid_argument(where + ": factor line without a name; " + expected);
@@ -126,7 +133,7 @@ std::vector<Factor> factors_from_comments(const DataTable& table) {
       if (g.name == f.name) throw std::invalid_argument(where + ": factor " + f.name + " is declared twice");
     out.push_back(f);
   }
-  return out;
+  return coding;
 }
 
 Analysis analyze(const DataTable& table, const AnalysisOptions& options) {
@@ -141,7 +148,8 @@ Analysis analyze(const DataTable& table, const AnalysisOptions& options) {
   a.response = options.response;
   a.y = table.numeric_column(options.response);
 
-  const std::vector<Factor> file_factors = options.ranges.empty() ? factors_from_comments(table) : std::vector<Factor>{};
+  const FileCoding file_coding = options.ranges.empty() ? coding_from_comments(table) : FileCoding{};
+  const std::vector<Factor>& file_factors = file_coding.factors;
   const std::vector<std::string> columns = options.factor_columns.empty()
                                                ? default_factor_columns(table, options.response, file_factors)
                                                : options.factor_columns;
@@ -156,7 +164,9 @@ Analysis analyze(const DataTable& table, const AnalysisOptions& options) {
 
   // Rule 2 of the header: where the coding comes from.
   const std::vector<Factor>& given = options.ranges.empty() ? file_factors : options.ranges;
-  const std::string given_what = options.ranges.empty() ? "the file's '# factor' lines" : "the ranges";
+  const std::string given_what = !options.ranges.empty() ? "the ranges"
+                                 : file_coding.columns_coded ? "the file's '# coding' lines"
+                                                             : "the file's '# factor' lines";
   if (!given.empty()) {
     for (const auto& f : given)
       if (std::find(columns.begin(), columns.end(), f.name) == columns.end())
@@ -169,7 +179,7 @@ Analysis analyze(const DataTable& table, const AnalysisOptions& options) {
                                     "; expected NAME=LOW:HIGH for every factor");
       a.factors.push_back(*it);
     }
-    a.input_was_coded = options.ranges.empty() ? false : options.coded_input;
+    a.input_was_coded = options.ranges.empty() ? file_coding.columns_coded : options.coded_input;
   } else {
     if (!options.coded_input)
       throw std::invalid_argument(source + ": the factor columns are said to be in actual units but no ranges were "

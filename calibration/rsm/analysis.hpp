@@ -14,9 +14,11 @@
 //     -1/+1, matched to the columns by name) and `coded_input` says whether the columns hold
 //     coded values (ranges then only serve the actual-units model) or actual values (coded with
 //     the ranges). If `ranges` is empty and the table has `# factor NAME low=L high=H` lines (the
-//     design files of `calbench rsm design`), the columns are in ACTUAL units coded by those lines,
-//     whatever `coded_input` says. Otherwise the columns must be coded (`coded_input` true) and the
-//     actual-units model equals the coded one (factors with low = -1, high = +1).
+//     design files of `calbench rsm design`), the columns are in ACTUAL units coded by those lines;
+//     `# coding NAME low=L high=H` lines (`rsm design --coded`) say the columns are coded and give
+//     the actual ranges; either way the file decides, whatever `coded_input` says. Otherwise the
+//     columns must be coded (`coded_input` true) and the actual-units model equals the coded one
+//     (factors with low = -1, high = +1).
 //  3. `snap_alpha`: after coding, every value whose magnitude rounds, to 2 decimals, to that of
 //     `snap_alpha` is replaced by +-snap_alpha exactly (papers print 1.68179 as 1.68).
 #include <optional>
@@ -89,8 +91,14 @@ struct Analysis {
 /// constant.
 Analysis analyze(const DataTable& table, const AnalysisOptions& options);
 
-/// Parses the `# factor NAME low=L high=H` comment lines of a table (empty if there are none).
-/// Throws std::invalid_argument naming the file and the line if such a line is malformed.
-std::vector<Factor> factors_from_comments(const DataTable& table);
+/// The factor coding a table carries in its comments: `# factor NAME low=L high=H` lines (columns
+/// in actual units) or `# coding NAME low=L high=H` lines (columns coded). Other `key=value` words
+/// on such a line are ignored. Throws std::invalid_argument naming the file and the line for a
+/// malformed line, a factor given twice, or both kinds of line in one file.
+struct FileCoding {
+  std::vector<Factor> factors;  ///< empty if the file has no such lines
+  bool columns_coded = false;   ///< true for `# coding` lines
+};
+FileCoding coding_from_comments(const DataTable& table);
 
 }  // namespace calbench::calibration
