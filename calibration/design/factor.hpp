@@ -2,6 +2,7 @@
 // A factor of a designed experiment and its coding. Coded value x = (actual - center) / half_range,
 // so the actual low and high of the factorial range map to -1 and +1 (Design-Expert's convention).
 #include <Eigen/Dense>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -14,8 +15,10 @@ struct Factor {
 
   double center() const { return 0.5 * (low + high); }
   double half_range() const { return 0.5 * (high - low); }
-  double to_coded(double actual) const { return (actual - center()) / half_range(); }
-  double to_actual(double coded) const { return center() + coded * half_range(); }
+  // Written from the ends rather than the centre so that low and high code to exactly -1 and +1
+  // and back (std::lerp is exact at both ends): a bound given as 0.16 must print as 0.16.
+  double to_coded(double actual) const { return 2.0 * (actual - low) / (high - low) - 1.0; }
+  double to_actual(double coded) const { return std::lerp(low, high, (coded + 1.0) / 2.0); }
 };
 
 /// Parses "X1=0.16:0.48,X2=0.45:0.65" into factors. Throws std::invalid_argument naming the

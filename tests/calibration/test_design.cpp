@@ -320,3 +320,14 @@ TEST_CASE("SeededRandom draws integers below a bound without bias", "[statistics
   // Mean of 60,000 uniforms: sd = sqrt(1/12/60000) = 0.00118; allow 4.5 sd.
   CHECK(std::abs(sum / 60000 - 0.5) < 0.0053);
 }
+
+TEST_CASE("coding maps the range ends to exactly -1 and +1 and back", "[unit]") {
+  for (const auto& f : parse_factors("X1=0.16:0.48,X2=0.45:0.65,X3=0.10:0.20,T=-3.7:12.1")) {
+    CHECK(f.to_coded(f.low) == -1.0);
+    CHECK(f.to_coded(f.high) == 1.0);
+    CHECK(f.to_actual(-1.0) == f.low);
+    CHECK(f.to_actual(1.0) == f.high);
+    CHECK(f.to_coded(f.center()) == Approx(0.0).margin(1e-15));
+    CHECK(f.to_actual(f.to_coded(0.3)) == Approx(0.3).epsilon(1e-14));
+  }
+}

@@ -1,0 +1,126 @@
+#include <catch2/catch.hpp>
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+struct Run {
+  int status = -1;
+  std::string out;
+  std::string err;
+};
+
+Run calbench(const std::string& args) {
+  const auto err_path = std::filesystem::temp_directory_path() / ("calbench_optimize_err_" + std::to_string(::getpid()));
+  const std::string cmd = "cd \"" + std::string(CALBENCH_SOURCE_DIR) + "\" && \"" + CALBENCH_EXE + "\" " + args +
+                          " 2>\"" + err_path.string() + "\"";
+  Run r;
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  REQUIRE(pipe);
+  char buf[4096];
+  std::size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, pipe)) > 0) r.out.append(buf, n);
+  const int raw = ::pclose(pipe);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  std::ifstream in(err_path);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  r.err = ss.str();
+  std::filesystem::remove(err_path);
+  return r;
+}
+
+const std::string table3 =
+    "rsm optimize data/cotton_stalk/table3_ccd.csv --response Y --coded "
+    "--ranges \"X1=0.16:0.48,X2=0.45:0.65,X3=0.10:0.20\" --alpha-snap 1.68179";
+
+// Eq. (10) as printed (paper.toml [eq10]), in actual units.
+double eq10(double x1, double x2, double x3) {
+  return 57.52 - 71.21 * x1 - 70.51 * x2 - 97.98 * x3 + 63.98 * x1 * x2 + 189.84 * x1 * x3 - 19.75 * x2 * x3 +
+         21.18 * x1 * x1 + 53.51 * x2 * x2 + 311.63 * x3 * x3;
+}
+}  // namespace
+
+TEST_CASE("rsm optimize on Table 3 reports distinct settings at 26.45 deg on a 2-D surface", "[cli]") {
+  const Run r = calbench(table3 + " --target 26.45 --json");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& sols = j.at("solutions");
+  REQUIRE(sols.size() >= 5);
+  const char* names[] = {"X1", "X2", "X3"};
+  const double lo[] = {0.16, 0.45, 0.10}, hi[] = {0.48, 0.65, 0.20};
+  for (const auto& s : sols) {
+    CHECK(s.at("predicted").get<double>() == Approx(26.45).margin(0.01));
+    CHECK(s.at("desirability").get<double>() > 0.99);
+    for (int i = 0; i < 3; ++i) {
+      const double x = s.at("factors").at(names[i]).get<double>();
+      CHECK(x >= lo[i]);
+      CHECK(x <= hi[i]);
+      CHECK(s.at("coded").at(names[i]).get<double>() == Approx(2 * (x - lo[i]) / (hi[i] - lo[i]) - 1).margin(1e-9));
+    }
+    // The model refitted from Table 3 is the paper's eq. (10) (to its printed 4 digits).
+    const auto& f = s.at("factors");
+    CHECK(eq10(f.at("X1").get<double>(), f.at("X2").get<double>(), f.at("X3").get<double>()) ==
+          Approx(26.45).margin(0.02));
+  }
+  // Distinct: no two solutions share their settings.
+  for (std::size_t a = 0; a < sols.size(); ++a)
+    for (std::size_t b = a + 1; b < sols.size(); ++b)
+      CHECK(sols[a].at("factors") != sols[b].at("factors"));
+  const auto& surface = j.at("surface");
+  CHECK(surface.at("is_surface").get<bool>());
+  CHECK(surface.at("dimension").get<int>() == 2);
+  const auto& ranges = surface.at("factor_ranges");
+  // The 26.45 deg surface crosses the whole X1 and X2 ranges; X3 stays above about 0.107.
+  CHECK(ranges.at("X1").at("low").get<double>() == Approx(0.16).margin(0.005));
+  CHECK(ranges.at("X1").at("high").get<double>() == Approx(0.48).margin(0.005));
+  CHECK(ranges.at("X2").at("low").get<double>() == Approx(0.45).margin(0.005));
+  CHECK(ranges.at("X2").at("high").get<double>() == Approx(0.65).margin(0.005));
+  CHECK(ranges.at("X3").at("low").get<double>() > 0.10);
+  CHECK(ranges.at("X3").at("low").get<double>() < 0.115);
+  CHECK(ranges.at("X3").at("high").get<double>() == Approx(0.20).margin(0.005));
+  CHECK(j.at("goal").at("lower").get<double>() == Approx(23.43));
+  CHECK(j.at("goal").at("upper").get<double>() == Approx(33.76));
+  CHECK_FALSE(j.at("extrapolation").get<bool>());
+}
+
+TEST_CASE("rsm optimize is reproducible by seed and narrows to given bounds", "[cli]") {
+  const Run a = calbench(table3 + " --target 26.45 --json --seed 5 --starts 16");
+  const Run b = calbench(table3 + " --target 26.45 --json --seed 5 --starts 16");
+  REQUIRE(a.status == 0);
+  CHECK(a.out == b.out);
+  const Run narrow = calbench(table3 + " --target 26.45 --json --bounds \"X1=0.40:0.48,X3=0.15:0.17\"");
+  REQUIRE(narrow.status == 0);
+  const auto j = nlohmann::json::parse(narrow.out);
+  for (const auto& s : j.at("solutions")) {
+    CHECK(s.at("factors").at("X1").get<double>() >= 0.40);
+    CHECK(s.at("factors").at("X3").get<double>() <= 0.17);
+    CHECK(s.at("predicted").get<double>() == Approx(26.45).margin(0.01));
+  }
+  CHECK(j.at("bounds").at("X1").at("low").get<double>() == 0.40);
+  const Run text = calbench(table3 + " --target 26.45");
+  REQUIRE(text.status == 0);
+  CHECK(text.out.find("2-D set") != std::string::npos);
+}
+
+TEST_CASE("rsm optimize rejects a missing goal and unknown bounds with status 2", "[cli]") {
+  const Run none = calbench(table3);
+  CHECK(none.status == 2);
+  CHECK(none.err.find("--target") != std::string::npos);
+  const Run bounds = calbench(table3 + " --target 26.45 --bounds \"X9=0:1\"");
+  CHECK(bounds.status == 2);
+  CHECK(bounds.err.find("'X9'") != std::string::npos);
+  const Run far = calbench(table3 + " --target 80");
+  CHECK(far.status == 0);  // reachable nowhere: reported with D < 1, not an error
+  const auto j = nlohmann::json::parse(calbench(table3 + " --target 80 --json").out);
+  CHECK(j.at("solutions").at(0).at("desirability").get<double>() < 0.5);
+  CHECK_FALSE(j.at("surface").at("is_surface").get<bool>());
+}
