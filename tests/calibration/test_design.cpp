@@ -331,3 +331,19 @@ TEST_CASE("coding maps the range ends to exactly -1 and +1 and back", "[unit]") 
     CHECK(f.to_actual(f.to_coded(0.3)) == Approx(0.3).epsilon(1e-14));
   }
 }
+
+TEST_CASE("every factor of a Box-Behnken design is varied equally often, and k = 7 pairs each once", "[unit]") {
+  // The published designs come from balanced (k = 3..5, 7) and partially balanced (k = 6) incomplete
+  // block designs: each factor is in the same number of blocks, so sum x_i^2 is the same for all i.
+  // (A block list with {1,5,6} for k = 6 instead of {2,5,6} would fail here: factor 1 in four
+  // blocks, factor 2 in two.)
+  for (int k = 3; k <= 7; ++k) {
+    const Design d = box_behnken(unit_factors(k), 0);
+    const Eigen::VectorXd second = d.coded.array().square().colwise().sum().transpose();
+    CHECK(second.maxCoeff() == second.minCoeff());
+  }
+  const Design seven = box_behnken(unit_factors(7), 0);
+  const Eigen::ArrayXXd x = seven.coded.array();
+  for (int i = 0; i < 7; ++i)
+    for (int j = i + 1; j < 7; ++j) CHECK((x.col(i).square() * x.col(j).square()).sum() == 8.0);
+}
