@@ -3,6 +3,7 @@
 // statistics, coefficients, the model in coded and actual units), or as JSON (--json; keys in
 // bench/cli/rsm_json.hpp). How the factor columns and their coding are found is documented in
 // calibration/rsm/analysis.hpp; a design file of `calbench rsm design` carries its coding.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -124,7 +125,7 @@ void print_report(const cal::Analysis& a, const std::string& file, std::ostream&
 
   os << "\nFinal equation in coded factors:\n  " << a.coded_model.equation(a.response, 6) << '\n';
   os << "Final equation in actual factors";
-  if (a.input_was_coded && !a.factors.empty() && a.factors[0].low == -1 && a.factors[0].high == 1)
+  if (std::all_of(a.factors.begin(), a.factors.end(), [](const cal::Factor& f) { return f.low == -1 && f.high == 1; }))
     os << " (no ranges given: the same as coded)";
   os << ":\n  " << a.actual_model.equation(a.response, 6) << '\n';
   if (!a.eliminated.empty()) {

@@ -72,6 +72,7 @@ bool parse_number(std::string_view text, double& value) {
 DataTable DataTable::parse(std::string_view text, std::string source) {
   DataTable t;
   t.source_ = std::move(source);
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // a UTF-8 byte-order mark from spreadsheet exports
   std::size_t pos = 0;
   int line_number = 0;
   bool have_header = false;

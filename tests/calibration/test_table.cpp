@@ -27,6 +27,11 @@ TEST_CASE("CRLF line ends and a missing final newline are accepted", "[unit]") {
   CHECK(t.numeric_column("b")(1) == 4.0);
 }
 
+TEST_CASE("a UTF-8 byte-order mark before the header is not part of the first column name", "[unit]") {
+  const DataTable t = DataTable::parse("\xEF\xBB\xBFrun,y\n1,2\n", "bom.csv");
+  CHECK(t.columns().front() == "run");
+}
+
 TEST_CASE("a doubled quote inside a quoted field is a literal quote", "[unit]") {
   const DataTable t = DataTable::parse("name,v\n\"say \"\"hi\"\"\",1\n", "q.csv");
   CHECK(t.cell(0, 0) == "say \"hi\"");
