@@ -200,3 +200,60 @@ TEST_CASE("canonical analysis of the paper's model agrees with its Hessian at th
   const bool all_positive = a.canonical.eigenvalues.minCoeff() > 0;
   CHECK(a.canonical.nature == (all_positive ? "minimum" : "saddle"));
 }
+
+namespace {
+// True if the sequence falls to an interior minimum and rises after it.
+bool falls_then_rises(const Eigen::VectorXd& v) {
+  Eigen::Index at = 0;
+  v.minCoeff(&at);
+  if (at == 0 || at == v.size() - 1) return false;
+  for (Eigen::Index i = 1; i <= at; ++i)
+    if (v(i) >= v(i - 1)) return false;
+  for (Eigen::Index i = at + 1; i < v.size(); ++i)
+    if (v(i) <= v(i - 1)) return false;
+  return true;
+}
+bool rises(const Eigen::VectorXd& v) {
+  for (Eigen::Index i = 1; i < v.size(); ++i)
+    if (v(i) <= v(i - 1)) return false;
+  return true;
+}
+}  // namespace
+
+// Section 3.1.2 describes Figures 9 and 10 in words; each statement is checked on the model's
+// curves over the printed axial range -1.68..1.68.
+// Finding: the paper says the X3 curve "gradually increases"; the model's has a shallow minimum at
+// coded -1.46, 0.04 deg below its value at -1.68, too little to see on the figure.
+TEST_CASE("the single-factor curves and two-factor surfaces have the shapes section 3.1.2 describes",
+          "[statistics]") {
+  const Analysis a = paper_analysis();
+  const int points = 337;  // step 0.01
+  CHECK(falls_then_rises(single_factor_curve(a.coded_model, a.factors, 0, -1.68, 1.68, points).response));
+  CHECK(falls_then_rises(single_factor_curve(a.coded_model, a.factors, 1, -1.68, 1.68, points).response));
+  const ResponseCurve x3 = single_factor_curve(a.coded_model, a.factors, 2, -1.68, 1.68, points);
+  Eigen::Index at = 0;
+  const double lowest = x3.response.minCoeff(&at);
+  CHECK(x3.coded(at) == Approx(-2.26981 / (2 * 0.779066)).margin(0.006));
+  CHECK(x3.response(0) - lowest < 0.05);
+  CHECK(rises(x3.response.tail(points - at)));
+
+  // Figure 10a (X3 at centre) and 10b (X2 at centre): along the second factor, at X1 = -1.68 the
+  // angle falls then rises; at X1 = +1.68 it rises throughout ("sharply").
+  for (int second : {1, 2}) {
+    INFO("X1 with X" << second + 1);
+    const ResponseGrid grid = two_factor_grid(a.coded_model, a.factors, 0, second, -1.68, 1.68, points);
+    CHECK(grid.x_coded(0) == -1.68);
+    CHECK(falls_then_rises(grid.response.row(0).transpose()));
+    CHECK(rises(grid.response.row(points - 1).transpose()));
+    // "Sharply": steeper than the same factor's single-factor curve (X1 at its centre).
+    const ResponseCurve alone = single_factor_curve(a.coded_model, a.factors, second, -1.68, 1.68, points);
+    const double rise_at_high_x1 = grid.response(points - 1, points - 1) - grid.response(points - 1, 0);
+    CHECK(rise_at_high_x1 > alone.response(points - 1) - alone.response(0));
+    // The grid is the model with the remaining factor at its centre.
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(3);
+    x(0) = grid.x_coded(10);
+    x(second) = grid.y_coded(20);
+    CHECK(grid.response(10, 20) == Approx(a.coded_model.predict(x)).epsilon(1e-13));
+    CHECK(grid.y_actual(0) == Approx(a.factors[static_cast<std::size_t>(second)].to_actual(-1.68)));
+  }
+}
