@@ -9,6 +9,7 @@
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "calibration/design/space_filling.hpp"
 
@@ -301,6 +302,15 @@ OptimizationResult optimize_desirability(const DesirabilityProblem& p, const Opt
         }
       }
   }
+  // Rank: by D, read to 1e-6 (the simplex's own precision), then nearest the centre of the box
+  // first, where a fitted model's prediction variance is smallest; on a surface of D = 1 this puts
+  // the best-supported of the equally desirable settings first instead of an arbitrary one.
+  const Eigen::VectorXd mid = (p.lower + p.upper) / 2;
+  auto rank_key = [&](const Solution& s) {
+    return std::make_pair(-std::floor(s.desirability * 1e6), scaled_distance(s.coded, mid, width));
+  };
+  std::stable_sort(result.solutions.begin(), result.solutions.end(),
+                   [&](const Solution& a, const Solution& b) { return rank_key(a) < rank_key(b); });
   set.actual_min.resize(k);
   set.actual_max.resize(k);
   for (Eigen::Index i = 0; i < k; ++i) {

@@ -10,7 +10,7 @@
 // D = 0 (some response outside its limits) the search minimises the summed distance of the
 // responses to their limits instead, so a start far from the feasible region still has a slope to
 // follow. End points closer than `cluster_radius` (in units of each factor's search width) are one
-// solution; solutions are ranked by D.
+// solution; solutions are ranked by D (to 1e-6), equal D nearest the centre of the box first.
 //
 // The optimal set. With q target goals (and maximise/minimise goals that cannot be saturated) on k
 // factors the set D = max is generically a (k - q)-dimensional manifold: a single target on three
@@ -95,7 +95,7 @@ struct OptimalSet {
 };
 
 struct OptimizationResult {
-  std::vector<Solution> solutions;  ///< distinct, best D first
+  std::vector<Solution> solutions;  ///< distinct; best D first, equal D nearest the box centre first
   OptimalSet optimal_set;
   int starts = 0;
 };

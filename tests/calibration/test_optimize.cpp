@@ -257,3 +257,16 @@ TEST_CASE("eq. (10) meets the paper's 26.45 deg on a 2-D surface inside the boun
     CHECK(paper.optimum(i) <= set.actual_max(i));
   }
 }
+
+TEST_CASE("equally desirable solutions are ranked nearest the centre of the box first", "[unit]") {
+  // y = x1 + x2 = 0.5 holds on a line; every end point has D = 1 (to the simplex's precision).
+  const auto f = [](const Eigen::VectorXd& x) { return x(0) + x(1); };
+  const auto p = plain(2, f, make_goal(Goal::target, -2, 2, 0.5));
+  const auto r = optimize_desirability(p, {32, 9});
+  REQUIRE(r.solutions.size() >= 5);
+  for (std::size_t i = 0; i + 1 < r.solutions.size(); ++i) {
+    REQUIRE(r.solutions[i].desirability > 1 - 1e-6);
+    CHECK(r.solutions[i].coded.norm() <= r.solutions[i + 1].coded.norm());
+  }
+  CHECK(r.optimal_set.dimension == 1);
+}
