@@ -8,6 +8,7 @@
 //
 // In a --coded file the coding lines read `# coding NAME low=L high=H` instead: a `# factor` line
 // tells the reader that the columns are in actual units.
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <numeric>
@@ -137,7 +138,18 @@ void add(CLI::App& root) {
   cmd->add_option("--skip", args.skip, "sobol: discard this many points first")->capture_default_str();
   cmd->add_flag("--coded", args.coded, "Write coded values instead of actual ones");
   cmd->add_option("--out", args.out, "Output CSV (written atomically); stdout if omitted");
-  cmd->callback([] {
+  // An option that the chosen kind does not use is an error, not silently ignored.
+  static const std::vector<std::pair<std::string, std::vector<std::string>>> applies{
+      {"--alpha", {"ccd"}},        {"--generators", {"ccd", "fractional"}}, {"--levels", {"factorial"}},
+      {"--foldover", {"pb"}},      {"--restarts", {"lhs"}},                 {"--skip", {"sobol"}},
+      {"--runs", {"pb", "lhs", "sobol"}}};
+  cmd->callback([cmd] {
+    for (const auto& [name, kinds] : applies)
+      if (cmd->get_option(name)->count() > 0 && std::find(kinds.begin(), kinds.end(), args.kind) == kinds.end()) {
+        std::string list;
+        for (const auto& k : kinds) list += (list.empty() ? "" : ", ") + k;
+        throw InputError(name + " does not apply to a " + args.kind + " design (it is for " + list + ")");
+      }
     cal::Design d = build(args);
     if (args.seed && d.kind != "lhs" && d.kind != "sobol") cal::randomize_run_order(d, *args.seed);
     const std::string csv = to_csv(d, args);

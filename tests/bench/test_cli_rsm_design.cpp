@@ -171,6 +171,9 @@ TEST_CASE("rsm design rejects bad input with status 2 and a message naming it", 
   const Run gens = calbench("rsm design fractional " + paper_factors + " --generators \"C=AQ\"");
   CHECK(gens.status == 2);
   CHECK(gens.err.find("'Q'") != std::string::npos);
+  const Run misplaced = calbench("rsm design bbd " + paper_factors + " --alpha face");
+  CHECK(misplaced.status == 2);
+  CHECK(misplaced.err.find("--alpha does not apply to a bbd design") != std::string::npos);
   const Run lhs = calbench("rsm design lhs " + paper_factors + " --runs 5");
   CHECK(lhs.status == 2);
   CHECK(lhs.err.find("--seed") != std::string::npos);
