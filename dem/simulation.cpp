@@ -48,6 +48,7 @@ std::size_t Simulation::add_sphere(const Vec3& position, double radius, int mate
   body_offset_.push_back(Vec3::Zero());
   for (auto& h : wall_history_) h.emplace_back();
   forces_valid_ = false;
+  wall_candidates_valid_ = false;
   return i;
 }
 
@@ -86,6 +87,7 @@ std::size_t Simulation::add_clump(const clump::ClumpShape& shape, const clump::M
   }
   update_clump_members();
   forces_valid_ = false;
+  wall_candidates_valid_ = false;
   return c;
 }
 
@@ -97,6 +99,7 @@ std::size_t Simulation::add_wall(const walls::Wall& wall) {
   wall_force_.push_back(Vec3::Zero());
   wall_torque_.push_back(Vec3::Zero());
   forces_valid_ = false;
+  wall_candidates_valid_ = false;
   return walls_.size() - 1;
 }
 
@@ -186,7 +189,11 @@ void Simulation::compute_forces() {
   const std::size_t n = s.size();
   const std::size_t wall_count = walls_.size();
   if (n > 0 && skin_ < 0) skin_ = 0.1 * *std::max_element(s.radius.begin(), s.radius.end());
-  if (neighbours_.needs_rebuild(s.position, threads_)) neighbours_.build(s.position, s.radius, s.body, skin_, threads_);
+  if (!wall_candidates_valid_ || neighbours_.needs_rebuild(s.position, threads_) || walls_moved_beyond_skin()) {
+    if (spatial_sorting_ && clumps_.size() == 0 && n > 1) sort_spatially();
+    neighbours_.build(s.position, s.radius, s.body, skin_, threads_);
+    build_wall_candidates();
+  }
   // Small systems run on one thread: a parallel region costs more than their whole step.
   const int team = n >= 256 ? threads_ : 1;
   buffers_.resize(team);
@@ -223,7 +230,7 @@ void Simulation::compute_forces() {
         const double distance_sq = d.squaredNorm();
         contact::ContactHistory& h = history[k];
         if (distance_sq >= reach * reach) {
-          h = contact::ContactHistory{};
+          h.clear();
           continue;
         }
         const double distance = std::sqrt(distance_sq);
@@ -235,6 +242,7 @@ void Simulation::compute_forces() {
         const double mi = s.mass[i], mj = s.mass[j];
         const double rolling_i = rolling_inertia_of(mi, ri), rolling_j = rolling_inertia_of(mj, rj);
         const contact::ContactInput in{overlap,
+                                       std::sqrt(ri * rj / reach * overlap),
                                        normal,
                                        relative_velocity,
                                        s.angular_velocity[i] - s.angular_velocity[j],
@@ -264,7 +272,8 @@ void Simulation::compute_forces() {
         tq += buffers_[b].torque[i];
       }
       const double ri = s.radius[i];
-      for (std::size_t w = 0; w < wall_count; ++w) {
+      for (std::uint32_t k = wall_candidate_offsets_[i]; k < wall_candidate_offsets_[i + 1]; ++k) {
+        const std::uint32_t w = wall_candidates_[k];
         const walls::Wall& wall = walls_[w];
         contact::ContactHistory& h = wall_history_[w][i];
         bool touching = false;
@@ -277,6 +286,7 @@ void Simulation::compute_forces() {
           const Vec3 relative_velocity =
               s.velocity[i] - arm * s.angular_velocity[i].cross(c->normal) - wall.velocity_at(c->point, t_now);
           const contact::ContactInput in{c->overlap,
+                                         std::sqrt(ri * c->overlap),
                                          c->normal,
                                          relative_velocity,
                                          s.angular_velocity[i] - wall.angular_velocity(t_now),
@@ -296,7 +306,7 @@ void Simulation::compute_forces() {
                                    out.rolling_torque_j;
           ++buffer.wall_contacts;
         }
-        if (!touching) h = contact::ContactHistory{};
+        if (!touching) h.clear();
       }
       s.force[i] = f;
       s.torque[i] = tq;
@@ -325,6 +335,87 @@ void Simulation::compute_forces() {
     clumps_.torque[c] = tq;
   }
   forces_valid_ = true;
+}
+
+void Simulation::sort_spatially() {
+  // Morton (z-order) keys of cells of one diameter: neighbours in space become neighbours in
+  // memory, at the cost of an O(N log N) sort per list build.
+  auto& s = spheres_;
+  const std::size_t n = s.size();
+  Vec3 lo = s.position[0];
+  for (const auto& x : s.position) lo = lo.cwiseMin(x);
+  const double cell = 2.0 * *std::max_element(s.radius.begin(), s.radius.end());
+  auto spread = [](std::uint64_t v) {  // 21 bits -> every third bit
+    v &= 0x1FFFFF;
+    v = (v | v << 32) & 0x1F00000000FFFFULL;
+    v = (v | v << 16) & 0x1F0000FF0000FFULL;
+    v = (v | v << 8) & 0x100F00F00F00F00FULL;
+    v = (v | v << 4) & 0x10C30C30C30C30C3ULL;
+    v = (v | v << 2) & 0x1249249249249249ULL;
+    return v;
+  };
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Array3d c = ((s.position[i] - lo) / cell).array().floor();
+    keys[i] = {spread(static_cast<std::uint64_t>(c.x())) | spread(static_cast<std::uint64_t>(c.y())) << 1 |
+                   spread(static_cast<std::uint64_t>(c.z())) << 2,
+               static_cast<std::uint32_t>(i)};
+  }
+  std::sort(keys.begin(), keys.end());
+  std::vector<std::uint32_t> old_to_new(n);
+  bool identity = true;
+  for (std::size_t k = 0; k < n; ++k) {
+    old_to_new[keys[k].second] = static_cast<std::uint32_t>(k);
+    identity = identity && keys[k].second == k;
+  }
+  if (identity) return;
+  s.permute(old_to_new);
+  std::vector<Vec3> offsets(n);
+  for (std::size_t i = 0; i < n; ++i) offsets[old_to_new[i]] = body_offset_[i];
+  body_offset_ = std::move(offsets);
+  for (auto& h : wall_history_) {
+    std::vector<contact::ContactHistory> moved(n);
+    for (std::size_t i = 0; i < n; ++i) moved[old_to_new[i]] = h[i];
+    h = std::move(moved);
+  }
+  neighbours_.permute(old_to_new);
+}
+
+bool Simulation::walls_moved_beyond_skin() const {
+  for (std::size_t w = 0; w < walls_.size(); ++w)
+    if ((walls_[w].translation - wall_translation_at_build_[w]).squaredNorm() > 0.25 * skin_ * skin_) return true;
+  return false;
+}
+
+void Simulation::build_wall_candidates() {
+  const auto& s = spheres_;
+  const std::size_t n = s.size();
+  wall_translation_at_build_.resize(walls_.size());
+  for (std::size_t w = 0; w < walls_.size(); ++w) wall_translation_at_build_[w] = walls_[w].translation;
+  // A sphere moves at most skin/2 and a translating wall at most skin/2 before the next build,
+  // so a margin of one skin finds every contact; rotation has no such bound, so rotating walls
+  // (and walls that will start rotating) are checked against every sphere.
+  std::vector<char> always(walls_.size());
+  for (std::size_t w = 0; w < walls_.size(); ++w) always[w] = !walls_[w].motion.angular_velocity.isZero(0.0);
+  std::vector<std::uint32_t> count(n, 0);
+  std::vector<std::uint32_t> flags(n * walls_.size(), 0);
+#pragma omp parallel for schedule(static) num_threads(threads_) if (n > 4096)
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+      bool near = always[w];
+      for (int e = 0, m = walls::element_count(walls_[w]); e < m && !near; ++e)
+        near = walls::closest_contact(walls_[w], e, s.position[i], s.radius[i], skin_).has_value();
+      flags[i * walls_.size() + w] = near;
+      count[i] += near;
+    }
+  }
+  wall_candidate_offsets_.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) wall_candidate_offsets_[i + 1] = wall_candidate_offsets_[i] + count[i];
+  wall_candidates_.resize(wall_candidate_offsets_[n]);
+  for (std::size_t i = 0, k = 0; i < n; ++i)
+    for (std::size_t w = 0; w < walls_.size(); ++w)
+      if (flags[i * walls_.size() + w]) wall_candidates_[k++] = static_cast<std::uint32_t>(w);
+  wall_candidates_valid_ = true;
 }
 
 double Simulation::translational_kinetic_energy() const {
@@ -395,6 +486,7 @@ std::size_t Simulation::remove_outside(const Box& box) {
     h = std::move(kept_history);
   }
   neighbours_.remap(map);
+  neighbours_.invalidate();  // rebuild (and the wall candidates with it) on the next evaluation
   forces_valid_ = false;
   return removed;
 }
@@ -407,6 +499,7 @@ std::vector<std::uint8_t> Simulation::save_state() const {
   out.put(next_id_);
   out.put(skin_);
   out.put(forces_valid_);
+  out.put(spatial_sorting_);
   const auto& s = spheres_;
   out.put_vector(s.position);
   out.put_vector(s.velocity);
@@ -442,6 +535,10 @@ std::vector<std::uint8_t> Simulation::save_state() const {
   out.put(pair_contacts_);
   out.put(wall_contacts_);
   neighbours_.save(out);
+  out.put_vector(wall_candidate_offsets_);
+  out.put_vector(wall_candidates_);
+  out.put_vector(wall_translation_at_build_);
+  out.put(wall_candidates_valid_);
   return out.take();
 }
 
@@ -453,6 +550,7 @@ void Simulation::load_state(const std::vector<std::uint8_t>& bytes) {
   next_id_ = in.get<std::uint64_t>();
   skin_ = in.get<double>();
   forces_valid_ = in.get<bool>();
+  spatial_sorting_ = in.get<bool>();
   auto& s = spheres_;
   s.position = in.get_vector<Vec3>();
   s.velocity = in.get_vector<Vec3>();
@@ -491,6 +589,10 @@ void Simulation::load_state(const std::vector<std::uint8_t>& bytes) {
   pair_contacts_ = in.get<std::size_t>();
   wall_contacts_ = in.get<std::size_t>();
   neighbours_.load(in);
+  wall_candidate_offsets_ = in.get_vector<std::uint32_t>();
+  wall_candidates_ = in.get_vector<std::uint32_t>();
+  wall_translation_at_build_ = in.get_vector<Vec3>();
+  wall_candidates_valid_ = in.get<bool>();
   if (!in.done()) throw std::invalid_argument("checkpoint: trailing bytes after the state");
 }
 

@@ -49,6 +49,10 @@ class Simulation {
   void set_time_step(double dt) { time_step_ = dt; }       ///< [s]; see integrate/time_step.hpp
   void set_skin(double skin) { skin_ = skin; neighbours_.invalidate(); }  ///< [m] Verlet skin
   void set_threads(int threads);                            ///< OpenMP threads for this object
+  /// Renumber spheres along a space-filling order at neighbour-list builds, so neighbours are
+  /// near in memory (a large speed-up for big systems). Indices then change: follow spheres by
+  /// `spheres().id`. Ignored while there are clumps (their spheres stay contiguous).
+  void set_spatial_sorting(bool on) { spatial_sorting_ = on; }
   /// Adds a free sphere of the material's density; returns its index.
   std::size_t add_sphere(const Vec3& position, double radius, int material, const Vec3& velocity = Vec3::Zero(),
                          const Vec3& angular_velocity = Vec3::Zero());
@@ -113,6 +117,9 @@ class Simulation {
   void kick(double half_dt);
   void drift(double dt);
   void update_clump_members();
+  bool walls_moved_beyond_skin() const;
+  void sort_spatially();
+  void build_wall_candidates();
   std::uint64_t next_id_ = 0;
 
   material::PairTable table_;
@@ -123,6 +130,11 @@ class Simulation {
   std::vector<walls::Wall> walls_;
   std::vector<std::vector<contact::ContactHistory>> wall_history_;  // [wall][sphere]
   neighbour::VerletList neighbours_;
+  // Walls each sphere may touch before the next rebuild (CSR by sphere), found with the skin as
+  // margin; a rotating wall is listed for every sphere. Poses at the build bound the wall travel.
+  std::vector<std::uint32_t> wall_candidate_offsets_{0}, wall_candidates_;
+  std::vector<Vec3> wall_translation_at_build_;
+  bool wall_candidates_valid_ = false;
 
   Vec3 gravity_ = Vec3(0, 0, -9.81);
   double time_step_ = 1e-6;
@@ -131,6 +143,7 @@ class Simulation {
   double time_ = 0.0;
   std::uint64_t step_count_ = 0;
   bool forces_valid_ = false;
+  bool spatial_sorting_ = false;
 
   struct ThreadBuffer {
     std::vector<Vec3> force, torque;

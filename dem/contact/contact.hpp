@@ -10,6 +10,7 @@ namespace calbench::dem::contact {
 /// Geometry and kinematics of a contact between body i and body j (j may be a wall).
 struct ContactInput {
   double overlap;               ///< [m] delta_n > 0 when in contact
+  double contact_radius;        ///< [m] Hertz contact radius a = sqrt(r* delta_n), shared by the axes
   Vec3 normal;                  ///< unit vector from j towards i
   Vec3 relative_velocity;       ///< [m/s] velocity of i relative to j at the contact point
   Vec3 relative_angular_velocity;  ///< [rad/s] omega_i - omega_j
@@ -25,6 +26,12 @@ struct ContactInput {
 struct ContactHistory {
   Vec3 tangential_displacement = Vec3::Zero();  ///< [m] delta_t of eq. (1)
   Vec3 rolling_spring_torque = Vec3::Zero();    ///< [N m] EPSD spring torque M^k
+
+  /// Forgets the contact; writes only when there is something to forget (most listed pairs are
+  /// not touching, and rewriting their history every step costs memory bandwidth).
+  void clear() {
+    if (!tangential_displacement.isZero(0.0) || !rolling_spring_torque.isZero(0.0)) *this = ContactHistory{};
+  }
 };
 
 /// Forces and torques on body i (j receives the reaction, see the torque fields).

@@ -58,7 +58,7 @@ struct ContactLaw {
   RollingModel rolling = rolling::ConstantDirectionalTorqueRolling{};
   CohesionModel cohesion = cohesion::NoneCohesion{};
 
-  ContactOutput evaluate(const ContactInput& in, ContactHistory& history) const {
+  [[gnu::always_inline]] ContactOutput evaluate(const ContactInput& in, ContactHistory& history) const {
     ContactOutput out;
     detail::dispatch(normal, [&](const auto& m) { m.evaluate(in, history, out); });
     detail::dispatch(damping, [&](const auto& m) { m.evaluate(in, history, out); });

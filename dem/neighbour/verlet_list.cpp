@@ -123,6 +123,35 @@ bool VerletList::needs_rebuild(const std::vector<Vec3>& position, int threads) c
   return moved;
 }
 
+void VerletList::permute(const std::vector<std::uint32_t>& old_to_new) {
+  const std::size_t n = offsets_.size() - 1;
+  struct Entry {
+    std::uint32_t i, j;
+    contact::ContactHistory history;
+  };
+  std::vector<Entry> entries;
+  entries.reserve(neighbours_.size());
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t k = offsets_[i]; k < offsets_[i + 1]; ++k) {
+      const std::uint32_t a = old_to_new[i], b = old_to_new[neighbours_[k]];
+      entries.push_back({std::min(a, b), std::max(a, b), history_[k]});
+    }
+  std::sort(entries.begin(), entries.end(), [](const Entry& x, const Entry& y) { return x.i != y.i ? x.i < y.i : x.j < y.j; });
+  std::vector<std::uint32_t> offsets(n + 1, 0);
+  for (const auto& e : entries) ++offsets[e.i + 1];
+  std::partial_sum(offsets.begin(), offsets.end(), offsets.begin());
+  for (std::size_t k = 0; k < entries.size(); ++k) {
+    neighbours_[k] = entries[k].j;
+    history_[k] = entries[k].history;
+  }
+  offsets_ = std::move(offsets);
+  if (!reference_.empty()) {
+    std::vector<Vec3> reference(n);
+    for (std::size_t i = 0; i < n; ++i) reference[old_to_new[i]] = reference_[i];
+    reference_ = std::move(reference);
+  }
+}
+
 void VerletList::remap(const std::vector<long>& old_to_new) {
   std::size_t n_new = 0;
   for (long m : old_to_new) n_new += m >= 0;

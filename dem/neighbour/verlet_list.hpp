@@ -21,6 +21,10 @@ class VerletList {
   /// True when some sphere moved more than skin/2 since the last build (or the count changed).
   bool needs_rebuild(const std::vector<Vec3>& position, int threads) const;
 
+  /// Renumbers spheres (old index i becomes old_to_new[i], a permutation), keeping every listed
+  /// pair and its history; rows are re-sorted so the list stays a valid half list.
+  void permute(const std::vector<std::uint32_t>& old_to_new);
+
   /// Remaps indices after spheres were removed (old-to-new, -1 removed); keeps the histories.
   void remap(const std::vector<long>& old_to_new);
 

@@ -40,6 +40,16 @@ struct SphereStore {
     return size() - 1;
   }
 
+  /// Reorders the spheres: sphere i moves to old_to_new[i] (a permutation).
+  void permute(const std::vector<std::uint32_t>& old_to_new) {
+    auto apply = [&](auto& field) {
+      auto copy = field;
+      for (std::size_t i = 0; i < copy.size(); ++i) field[old_to_new[i]] = copy[i];
+    };
+    apply(position), apply(velocity), apply(angular_velocity), apply(force), apply(torque);
+    apply(radius), apply(mass), apply(inertia), apply(material), apply(body), apply(id);
+  }
+
   /// Keeps the spheres whose `keep[i]` is true, in order; returns old-to-new index (-1 removed).
   std::vector<long> compact(const std::vector<char>& keep) {
     std::vector<long> map(size(), -1);

@@ -206,3 +206,21 @@ TEST_CASE("Insertion is reproducible from its seed and never overlaps", "[unit]"
       if ((a[i].position - a[j].position).norm() < a[i].radius + a[j].radius) FAIL("overlap " << i << " " << j);
   }
 }
+
+TEST_CASE("Spatial sorting renumbers spheres but leaves the motion unchanged beyond round-off", "[physics]") {
+  Simulation plain = pile(500, 13), sorted = pile(500, 13);
+  sorted.set_spatial_sorting(true);
+  plain.run(1500);
+  sorted.run(1500);
+  REQUIRE(plain.neighbour_list_builds() > 1);
+  std::vector<Vec3> by_id(plain.spheres().size());
+  for (std::size_t i = 0; i < sorted.spheres().size(); ++i) by_id[sorted.spheres().id[i]] = sorted.spheres().position[i];
+  bool renumbered = false;
+  double worst = 0.0;
+  for (std::size_t i = 0; i < plain.spheres().size(); ++i) {
+    renumbered = renumbered || sorted.spheres().id[i] != i;
+    worst = std::max(worst, (plain.spheres().position[plain.spheres().id[i]] - by_id[plain.spheres().id[i]]).norm());
+  }
+  CHECK(renumbered);
+  CHECK(worst < 1e-12);
+}

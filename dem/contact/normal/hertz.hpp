@@ -12,7 +12,7 @@ struct HertzNormal {
   static constexpr const char* name = "hertz";
   void evaluate(const ContactInput& in, ContactHistory&, ContactOutput& out) const {
     const double e_star = in.pair->effective_youngs_modulus;
-    const double root = std::sqrt(in.effective_radius * in.overlap);
+    const double root = in.contact_radius;
     out.normal_stiffness = 2.0 * e_star * root;
     out.normal_force += (4.0 / 3.0) * e_star * root * in.overlap;
   }

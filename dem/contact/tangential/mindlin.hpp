@@ -31,7 +31,7 @@ struct MindlinTangential {
     const Vec3 tangential_velocity = in.relative_velocity - n * n.dot(in.relative_velocity);
     displacement += tangential_velocity * in.time_step;
 
-    const double stiffness = 8.0 * in.pair->effective_shear_modulus * std::sqrt(in.effective_radius * in.overlap);
+    const double stiffness = 8.0 * in.pair->effective_shear_modulus * in.contact_radius;
     const double limit = in.pair->measured.sliding_friction * std::max(out.normal_force, 0.0);
     Vec3 force = -stiffness * displacement;
     const double spring_sq = force.squaredNorm();

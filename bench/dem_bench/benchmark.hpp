@@ -1,0 +1,44 @@
+#pragma once
+// The DEM speed benchmark of issue 3, run side by side with LIGGGHTS (bench/dem_bench/liggghts/):
+// N monodisperse spheres (r = 2.5 mm, rho = 326 kg/m^3, E = 1e7 Pa, nu = 0.35, e = 0.45,
+// mu_s = 0.47, mu_r = 0.16 CDT) inserted at random in a 100 mm cylinder and settling under
+// gravity at 20% of the Rayleigh time. Two timed phases: `steps` steps of raining-in and settling
+// from the moment of insertion, and `steps` steps on the settled bed (the dense regime of a pile).
+#include <cstdint>
+#include <string>
+
+namespace calbench::dem_bench {
+
+struct BenchmarkOptions {
+  std::size_t particles = 5000;
+  int threads = 1;
+  std::size_t steps = 5000;       ///< per timed phase
+  double settle_time = 0.0;       ///< [s] untimed settling between the phases; 0: until at rest
+  std::uint64_t seed = 1;
+};
+
+struct PhaseResult {
+  std::size_t steps;
+  double wall_seconds;
+  double particle_steps_per_s;
+  std::size_t neighbour_builds;
+  double coordination_number;  ///< at the end of the phase
+};
+
+struct BenchmarkResult {
+  std::size_t particles;
+  int threads;
+  double time_step;          ///< [s]
+  PhaseResult settle, bed;
+  double settled_at;         ///< [s] simulated time when the bed phase started
+  double bed_height;         ///< [m] highest sphere top at the start of the bed phase
+  std::size_t peak_rss_bytes;
+};
+
+/// Runs the benchmark case. Throws std::invalid_argument for a bad option (naming it).
+BenchmarkResult run_benchmark(const BenchmarkOptions& options);
+
+/// Peak resident set size of this process so far [bytes] (getrusage).
+std::size_t peak_rss_bytes();
+
+}  // namespace calbench::dem_bench
