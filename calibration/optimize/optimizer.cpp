@@ -285,20 +285,35 @@ OptimizationResult optimize_desirability(const DesirabilityProblem& p, const Opt
   if (set.is_surface && o.refine_extent) {
     // Widen each factor's range: minimise -s x_i subject to D >= threshold by an exact penalty
     // (the weight far exceeds any multiplier here: D moves by at most ~1 per unit of scaled x).
+    // The simplex stalls on the kink where the penalty starts, so each search is restarted from
+    // its own end point until it stops improving, from the few most extreme near-optimal ends.
     constexpr double penalty = 1e3;
+    constexpr std::size_t searches = 4;
+    constexpr int restarts = 8;
     for (Eigen::Index i = 0; i < k; ++i)
       for (double sign : {-1.0, 1.0}) {
-        std::size_t from = near.front();
-        for (std::size_t n : near)
-          if (sign * ends[n].coded(i) > sign * ends[from].coded(i)) from = n;
+        std::vector<std::size_t> from = near;
+        std::stable_sort(from.begin(), from.end(),
+                         [&](std::size_t a, std::size_t b) { return sign * ends[a].coded(i) > sign * ends[b].coded(i); });
+        from.resize(std::min(from.size(), searches));
         const BoxedSimplex::Objective extreme = [&](const Eigen::VectorXd& x) {
           const double d = composite_desirability(p.goals, predict_all(p, x));
           return -sign * x(i) / width(i) + penalty * std::max(0.0, set.threshold - d);
         };
-        const Eigen::VectorXd x = simplex.minimize(extreme, ends[from].coded, o.max_iterations, o.tolerance);
-        if (evaluate(p, x).desirability >= set.threshold) {
-          set.coded_min(i) = std::min(set.coded_min(i), x(i));
-          set.coded_max(i) = std::max(set.coded_max(i), x(i));
+        for (std::size_t f : from) {
+          Eigen::VectorXd x = ends[f].coded;
+          double value = extreme(x);
+          for (int r = 0; r < restarts; ++r) {
+            const Eigen::VectorXd next = simplex.minimize(extreme, x, o.max_iterations, o.tolerance);
+            const double next_value = extreme(next);
+            if (!(next_value < value - 1e-12)) break;
+            x = next;
+            value = next_value;
+          }
+          if (evaluate(p, x).desirability >= set.threshold) {
+            set.coded_min(i) = std::min(set.coded_min(i), x(i));
+            set.coded_max(i) = std::max(set.coded_max(i), x(i));
+          }
         }
       }
   }

@@ -246,6 +246,34 @@ TEST_CASE("eq. (10) meets the paper's 26.45 deg on a 2-D surface inside the boun
     CHECK(hi - lo > 0.3 * width);
   }
 
+  // The reported lower end of X3 is the lowest X3 of the D >= 0.99 band itself: by bisection on X3,
+  // with the range of eq. (10) over a 301 x 301 grid of (X1, X2) at each X3 (a continuous function
+  // on a connected set takes every value between its extremes, so the band is reached iff the
+  // range overlaps it).
+  {
+    const auto& g = p.goals[0];
+    const double band_low = g.target - 0.01 * (g.target - g.lower), band_high = g.target + 0.01 * (g.upper - g.target);
+    auto reaches_band = [&](double x3) {
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (int a = 0; a <= 300; ++a)
+        for (int b = 0; b <= 300; ++b) {
+          const double y = paper.eq10.predict(Eigen::VectorXd(
+              Eigen::Vector3d(0.16 + 0.32 * a / 300, 0.45 + 0.20 * b / 300, x3)));
+          lo = std::min(lo, y);
+          hi = std::max(hi, y);
+        }
+      return hi >= band_low && lo <= band_high;
+    };
+    double below = paper.bounds[2].low, above = paper.bounds[2].high;
+    REQUIRE_FALSE(reaches_band(below));
+    REQUIRE(reaches_band(above));
+    for (int it = 0; it < 14; ++it) {
+      const double mid = 0.5 * (below + above);
+      (reaches_band(mid) ? above : below) = mid;
+    }
+    CHECK(set.actual_min(2) == Approx(above).margin(2e-4));
+  }
+
   // The paper's calibrated point lies on (in the D >= 0.99 band of) the surface.
   const Solution paper_point = evaluate(p, Eigen::Vector3d(p.factors[0].to_coded(paper.optimum(0)),
                                                           p.factors[1].to_coded(paper.optimum(1)),
@@ -269,4 +297,29 @@ TEST_CASE("equally desirable solutions are ranked nearest the centre of the box 
     CHECK(r.solutions[i].coded.norm() <= r.solutions[i + 1].coded.norm());
   }
   CHECK(r.optimal_set.dimension == 1);
+}
+
+TEST_CASE("the width of the eq. (10) surface does not depend on the seed or the number of starts", "[unit]") {
+  // The ranges come from searching each factor's extremes on the D >= 0.99 set, so they are a
+  // property of the model, not of where the starts happened to fall.
+  const Paper paper = read_paper();
+  const auto p = paper_problem(paper);
+  const auto reference = optimize_desirability(p, {64, 2026}).optimal_set;
+  for (const auto& [starts, seed] : std::vector<std::pair<int, std::uint64_t>>{{16, 1}, {32, 77}, {128, 5}}) {
+    const auto set = optimize_desirability(p, {starts, seed}).optimal_set;
+    INFO(starts << " starts, seed " << seed);
+    CHECK(set.dimension == 2);
+    for (int i = 0; i < 3; ++i) {
+      CHECK(set.coded_min(i) == Approx(reference.coded_min(i)).margin(0.005));
+      CHECK(set.coded_max(i) == Approx(reference.coded_max(i)).margin(0.005));
+    }
+  }
+  // Without the extreme search, 16 starts see only part of the surface.
+  OptimizerOptions sample_only{16, 1};
+  sample_only.refine_extent = false;
+  const auto sampled = optimize_desirability(p, sample_only).optimal_set;
+  double narrower = 0;
+  for (int i = 0; i < 3; ++i)
+    narrower += (reference.coded_max(i) - reference.coded_min(i)) - (sampled.coded_max(i) - sampled.coded_min(i));
+  CHECK(narrower > 0.05);
 }
