@@ -125,14 +125,14 @@ TEST_CASE("rsm optimize rejects a missing goal and unknown bounds with status 2"
   CHECK_FALSE(j.at("surface").at("is_surface").get<bool>());
 }
 
-TEST_CASE("a design file of rsm design, with eq. (10) as its response, optimises from its own coding", "[cli]") {
-  // Round trip through both commands: the design's `# factor` lines are the only coding given.
-  const auto dir = std::filesystem::temp_directory_path() / ("calbench_optimize_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  const auto design = dir / "design.csv";
-  const Run d = calbench("rsm design ccd --factors \"X1=0.16:0.48,X2=0.45:0.65,X3=0.10:0.20\" --seed 3 --out \"" +
-                         design.string() + "\"");
+namespace {
+// Writes an `rsm design ccd` file (actual or --coded values) with eq. (10) appended as column Y.
+std::filesystem::path design_with_eq10(const std::filesystem::path& dir, bool coded) {
+  const auto design = dir / (coded ? "coded.csv" : "actual.csv");
+  const Run d = calbench("rsm design ccd --factors \"X1=0.16:0.48,X2=0.45:0.65,X3=0.10:0.20\" --seed 3" +
+                         std::string(coded ? " --coded" : "") + " --out \"" + design.string() + "\"");
   REQUIRE(d.status == 0);
+  const double low[] = {0.16, 0.45, 0.10}, high[] = {0.48, 0.65, 0.20};
   std::ifstream in(design);
   std::ostringstream filled;
   filled.precision(17);
@@ -148,24 +148,43 @@ TEST_CASE("a design file of rsm design, with eq. (10) as its response, optimises
       std::vector<std::string> cells;
       while (std::getline(ss, cell, ',')) cells.push_back(cell);
       REQUIRE(cells.size() == 6);
-      filled << line << ',' << eq10(std::stod(cells[3]), std::stod(cells[4]), std::stod(cells[5])) << '\n';
+      double x[3];
+      for (int i = 0; i < 3; ++i) {
+        x[i] = std::stod(cells[static_cast<std::size_t>(3 + i)]);
+        if (coded) x[i] = low[i] + (x[i] + 1) / 2 * (high[i] - low[i]);
+      }
+      filled << line << ',' << eq10(x[0], x[1], x[2]) << '\n';
       ++rows;
     }
   }
   CHECK(rows == 20);
-  const auto data = dir / "with_y.csv";
+  const auto data = dir / (coded ? "coded_y.csv" : "actual_y.csv");
   std::ofstream(data) << filled.str();
-  const Run r = calbench("rsm optimize \"" + data.string() + "\" --response Y --target 26.45 --json --solutions 20");
-  INFO(r.err);
-  REQUIRE(r.status == 0);
-  const auto j = nlohmann::json::parse(r.out);
-  CHECK(j.at("solutions").size() == 20);
-  for (const auto& s : j.at("solutions")) {
-    const auto& f = s.at("factors");
-    // An exact quadratic is fitted exactly, so the model's 26.45 is eq. (10)'s 26.45.
-    CHECK(eq10(f.at("X1").get<double>(), f.at("X2").get<double>(), f.at("X3").get<double>()) ==
-          Approx(26.45).margin(1e-4));
+  return data;
+}
+}  // namespace
+
+TEST_CASE("a design file of rsm design, with eq. (10) as its response, optimises from its own coding", "[cli]") {
+  // Round trip through both commands: the design's `# factor` (actual values) or `# coding`
+  // (--coded values) lines are the only coding given.
+  const auto dir = std::filesystem::temp_directory_path() / ("calbench_optimize_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  for (bool coded : {false, true}) {
+    INFO((coded ? "coded" : "actual") << " design file");
+    const auto data = design_with_eq10(dir, coded);
+    const Run r = calbench("rsm optimize \"" + data.string() + "\" --response Y --target 26.45 --json --solutions 20");
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    const auto j = nlohmann::json::parse(r.out);
+    CHECK(j.at("solutions").size() == 20);
+    for (const auto& s : j.at("solutions")) {
+      const auto& f = s.at("factors");
+      // An exact quadratic is fitted exactly, so the model's 26.45 is eq. (10)'s 26.45.
+      CHECK(eq10(f.at("X1").get<double>(), f.at("X2").get<double>(), f.at("X3").get<double>()) ==
+            Approx(26.45).margin(1e-4));
+    }
+    CHECK(j.at("surface").at("dimension").get<int>() == 2);
+    CHECK(j.at("bounds").at("X3").at("high").get<double>() == 0.2);
   }
-  CHECK(j.at("surface").at("dimension").get<int>() == 2);
   std::filesystem::remove_all(dir);
 }
