@@ -1,0 +1,263 @@
+#include "imaging/repose_image.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+#include <opencv2/imgproc.hpp>
+
+#include "imaging/image_file.hpp"
+
+namespace calbench::imaging {
+
+void ReposeImageOptions::validate(std::string_view where) const {
+  working_max_spec.check(working_max_px, where);
+  denoise_sigma_spec.check(denoise_sigma_px, where);
+  adaptive_contrast_spec.check(adaptive_contrast_gray, where);
+  open_radius_spec.check(open_radius_px, where);
+  min_area_spec.check(min_area_fraction, where);
+  band.validate(where);
+  if (roi && (roi->x < 0 || roi->y < 0 || roi->width <= 0 || roi->height <= 0))
+    throw std::invalid_argument(std::string(where) + ": roi must have x, y >= 0 and a positive width and height");
+}
+
+cv::Rect parse_roi(std::string_view text, std::string_view where) {
+  const auto fail = [&](const std::string& why) {
+    return std::invalid_argument(std::string(where) + ": roi = '" + std::string(text) + "' " + why +
+                                 " (expected x,y,w,h in pixels: x, y >= 0, w, h > 0)");
+  };
+  int values[4] = {0, 0, 0, 0};
+  const char* p = text.data();
+  const char* end = text.data() + text.size();
+  for (int i = 0; i < 4; ++i) {
+    const auto [next, error] = std::from_chars(p, end, values[i]);
+    if (error != std::errc() || next == p) throw fail("has a value that is not a whole number");
+    p = next;
+    if (i < 3) {
+      if (p == end || *p != ',') throw fail("does not have four comma-separated values");
+      ++p;
+    }
+  }
+  if (p != end) throw fail("has text after the fourth value");
+  if (values[0] < 0 || values[1] < 0 || values[2] <= 0 || values[3] <= 0) throw fail("is out of range");
+  return {values[0], values[1], values[2], values[3]};
+}
+
+std::vector<std::pair<std::string, cv::Mat>> ReposeImageStages::named() const {
+  std::vector<std::pair<std::string, cv::Mat>> out;
+  const std::pair<const char*, const cv::Mat*> all[] = {{"a_preprocessed", &preprocessed}, {"b_grayscale", &grayscale},
+                                                        {"c_binarised", &binarised},       {"d_filled", &filled},
+                                                        {"e_boundary", &boundary},         {"f_fit", &fit}};
+  for (const auto& [name, image] : all)
+    if (!image->empty()) out.emplace_back(name, *image);
+  return out;
+}
+
+std::vector<std::filesystem::path> write_stages(const ReposeImageStages& stages, const std::filesystem::path& dir,
+                                                const std::string& stem) {
+  std::vector<std::filesystem::path> written;
+  for (const auto& [name, image] : stages.named()) {
+    const auto path = dir / (stem + "." + name + ".png");
+    write_image_atomically(path, image);
+    written.push_back(path);
+  }
+  return written;
+}
+
+namespace {
+
+// Where the working image sits in the original one: original = origin + working / scale.
+struct Frame {
+  cv::Point origin{0, 0};
+  double scale_x = 1.0, scale_y = 1.0;
+  cv::Point2d to_working(double x, double y) const { return {(x - origin.x) * scale_x, (y - origin.y) * scale_y}; }
+};
+
+std::string degrees(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.2f deg", value);
+  return buffer;
+}
+
+cv::Mat as_bgr(const cv::Mat& image) {
+  cv::Mat out;
+  if (image.channels() == 1)
+    cv::cvtColor(image, out, cv::COLOR_GRAY2BGR);
+  else if (image.channels() == 4)
+    cv::cvtColor(image, out, cv::COLOR_BGRA2BGR);
+  else
+    out = image.clone();
+  return out;
+}
+
+// The two fitted lines, from the base line to the apex height, drawn on `canvas` (working scale).
+void draw_lines(cv::Mat& canvas, const ReposeImageResult& r, const Frame& frame) {
+  const int thickness = std::max(2, canvas.cols / 400);
+  const double font = std::max(0.5, canvas.cols / 1200.0);
+  const auto line_end = [&](const SideFit& side, double h) {
+    const double x = (h - side.line.intercept) / side.line.slope;
+    return frame.to_working(x, r.base_y_px - h);
+  };
+  const cv::Scalar left_colour(0, 0, 255), right_colour(0, 200, 0), base_colour(255, 0, 0);
+  cv::line(canvas, line_end(r.left, 0.0), line_end(r.left, r.height_px), left_colour, thickness, cv::LINE_AA);
+  cv::line(canvas, line_end(r.right, 0.0), line_end(r.right, r.height_px), right_colour, thickness, cv::LINE_AA);
+  const double base_y = frame.to_working(0.0, r.base_y_px).y;
+  cv::line(canvas, cv::Point2d(0, base_y), cv::Point2d(canvas.cols - 1, base_y), base_colour, std::max(1, thickness / 2));
+  const int text_y = static_cast<int>(30 * font) + 4;
+  cv::putText(canvas, "left " + degrees(r.left.angle_deg), cv::Point(8, text_y), cv::FONT_HERSHEY_SIMPLEX, font,
+              left_colour, thickness);
+  int baseline = 0;
+  const std::string right_text = "right " + degrees(r.right.angle_deg);
+  const cv::Size size = cv::getTextSize(right_text, cv::FONT_HERSHEY_SIMPLEX, font, thickness, &baseline);
+  cv::putText(canvas, right_text, cv::Point(canvas.cols - size.width - 8, text_y), cv::FONT_HERSHEY_SIMPLEX, font,
+              right_colour, thickness);
+}
+
+// Stages (d)-(f) from a binary image at the working scale.
+ReposeImageResult measure_binary(const cv::Mat& binary, const SilhouetteOptions& silhouette_options,
+                                 const SideBand& band, std::string_view where, const Frame& frame,
+                                 const cv::Mat& input, ReposeImageStages* stages) {
+  const Silhouette silhouette = extract_silhouette(binary, silhouette_options, where);
+  if (stages) stages->filled = silhouette.mask;
+  const HeightProfile profile = column_heights(silhouette);
+  std::vector<double> x(profile.x.size()), height(profile.x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    x[i] = frame.origin.x + profile.x[i] / frame.scale_x;
+    height[i] = profile.height[i] / frame.scale_y;
+  }
+  const ProfileFit fit = fit_profile_sides(x, height, band, where, 10);
+  const std::string at(where);
+  if (!(fit.left.line.slope > 0.0) || !(fit.right.line.slope < 0.0)) {
+    std::ostringstream message;
+    message << at << ": the object found is not pile-shaped: its left side's fitted slope is " << fit.left.line.slope
+            << " and its right side's " << fit.right.line.slope
+            << " (a pile rises towards its apex from both sides); check --polarity and --roi";
+    throw std::invalid_argument(message.str());
+  }
+  ReposeImageResult r;
+  r.left = fit.left;
+  r.right = fit.right;
+  r.height_px = fit.height;
+  r.base_y_px = frame.origin.y + (silhouette.base_row + 1) / frame.scale_y;
+  r.apex_x_px = fit.apex_x;
+  r.apex_y_px = r.base_y_px - fit.height;
+  r.base_strip = silhouette.base_strip;
+  r.working_scale = frame.scale_x;
+  if (stages) {
+    cv::Mat boundary(binary.size(), CV_8UC3, cv::Scalar(255, 255, 255));
+    boundary.setTo(cv::Scalar(200, 200, 200), silhouette.mask);
+    cv::drawContours(boundary, std::vector<std::vector<cv::Point>>{silhouette.contour}, 0, cv::Scalar(0, 0, 0), 1);
+    const double low = band.toe_fraction * fit.height, high = band.apex_fraction * fit.height;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      if (height[i] < low || height[i] > high || x[i] == fit.apex_x) continue;
+      const cv::Scalar colour = x[i] < fit.apex_x ? cv::Scalar(0, 0, 255) : cv::Scalar(0, 200, 0);
+      const cv::Point2d p = frame.to_working(x[i], r.base_y_px - height[i]);
+      cv::circle(boundary, p, std::max(1, binary.cols / 800), colour, cv::FILLED);
+    }
+    stages->boundary = boundary;
+    cv::Mat canvas = as_bgr(input);
+    draw_lines(canvas, r, frame);
+    stages->fit = canvas;
+  }
+  return r;
+}
+
+}  // namespace
+
+ReposeImageResult measure_repose_image(const cv::Mat& image, const ReposeImageOptions& options, std::string_view where,
+                                       ReposeImageStages* stages) {
+  const std::string at(where);
+  options.validate(at);
+  if (image.empty()) throw std::invalid_argument(at + ": the image is empty");
+  if (image.channels() != 1 && image.channels() != 3 && image.channels() != 4)
+    throw std::invalid_argument(at + ": an image of " + std::to_string(image.channels()) +
+                                " channels (expected 1 gray, 3 BGR or 4 BGRA)");
+  cv::Mat eight_bit;
+  if (image.depth() == CV_8U)
+    eight_bit = image;
+  else if (image.depth() == CV_16U)
+    image.convertTo(eight_bit, CV_8U, 1.0 / 257.0);
+  else
+    throw std::invalid_argument(at + ": pixel depth " + std::to_string(image.depth()) +
+                                " is not supported (expected 8- or 16-bit unsigned)");
+
+  Frame frame;
+  cv::Mat cropped = eight_bit;
+  if (options.roi) {
+    const cv::Rect roi = *options.roi;
+    if (roi.x + roi.width > image.cols || roi.y + roi.height > image.rows) {
+      std::ostringstream message;
+      message << at << ": roi = " << roi.x << "," << roi.y << "," << roi.width << "," << roi.height
+              << " reaches outside the image of " << image.cols << " x " << image.rows
+              << " px (expected x + w <= width and y + h <= height)";
+      throw std::invalid_argument(message.str());
+    }
+    cropped = eight_bit(roi);
+    frame.origin = roi.tl();
+  }
+  cv::Mat working = cropped;
+  const int longest = std::max(cropped.cols, cropped.rows);
+  if (options.working_max_px > 0.0 && longest > options.working_max_px) {
+    const double scale = options.working_max_px / longest;
+    const cv::Size size(std::max(1, static_cast<int>(std::lround(cropped.cols * scale))),
+                        std::max(1, static_cast<int>(std::lround(cropped.rows * scale))));
+    cv::resize(cropped, working, size, 0, 0, cv::INTER_AREA);
+  }
+  frame.scale_x = static_cast<double>(working.cols) / cropped.cols;
+  frame.scale_y = static_cast<double>(working.rows) / cropped.rows;
+
+  const cv::Mat preprocessed = denoise(working, options.denoise_sigma_px);
+  if (stages) stages->preprocessed = preprocessed;
+  const cv::Mat gray = to_grayscale(preprocessed);
+  cv::Scalar mean, deviation;
+  cv::meanStdDev(gray, mean, deviation);
+  if (deviation[0] < 2.0) {
+    std::ostringstream message;
+    message << at << ": no pile found: the image is uniform (gray levels vary by a standard deviation of "
+            << deviation[0] << ", at least 2 expected)";
+    throw std::invalid_argument(message.str());
+  }
+  const Polarity polarity = options.polarity == Polarity::automatic ? detect_polarity(gray) : options.polarity;
+  const cv::Mat corrected = correct_illumination(gray, polarity, options.illumination);
+  if (stages) stages->grayscale = corrected;
+  double level = 0.0;
+  const cv::Mat binary = binarise(corrected, polarity, options.threshold, &level, options.adaptive_contrast_gray);
+  if (stages) stages->binarised = binary;
+  const SilhouetteOptions silhouette_options{options.open_radius_px * 1.0, options.min_area_fraction,
+                                             options.band.toe_fraction};
+  ReposeImageResult r = measure_binary(binary, silhouette_options, options.band, at, frame, working, stages);
+  r.polarity = polarity;
+  r.threshold_gray = level;
+  r.image_size = image.size();
+  return r;
+}
+
+ReposeImageResult measure_repose_image_file(const std::filesystem::path& path, const ReposeImageOptions& options,
+                                            ReposeImageStages* stages) {
+  const cv::Mat image = read_image(path);
+  return measure_repose_image(image, options, "'" + path.string() + "'", stages);
+}
+
+ReposeImageResult measure_silhouette(const cv::Mat& mask, const SideBand& band, std::string_view where) {
+  if (mask.empty() || mask.channels() != 1)
+    throw std::invalid_argument(std::string(where) + ": a silhouette must be a non-empty single-channel image");
+  // Half coverage is the boundary of an anti-aliased mask, as a threshold midway between pile and
+  // background is for a photograph.
+  double half = 0.5;
+  if (mask.depth() == CV_8U) half = 127.5;
+  else if (mask.depth() == CV_16U) half = 32767.5;
+  else if (mask.depth() != CV_32F && mask.depth() != CV_64F)
+    throw std::invalid_argument(std::string(where) + ": a silhouette must be 8- or 16-bit unsigned or floating point");
+  const cv::Mat binary = mask > half;
+  SilhouetteOptions silhouette_options;
+  silhouette_options.open_radius_px = 0.0;
+  silhouette_options.toe_fraction = band.toe_fraction;
+  ReposeImageResult r = measure_binary(binary, silhouette_options, band, where, Frame{}, binary, nullptr);
+  r.image_size = mask.size();
+  return r;
+}
+
+}  // namespace calbench::imaging

@@ -1,0 +1,117 @@
+#pragma once
+// The angle of repose from one image of a pile: the paper's section 2.4.1 and Figure 6 (a)-(f).
+// One instrument for photographs and for rendered simulation views, so that simulation and
+// reality are measured alike.
+//
+//   (a) preprocessed  region of interest, reduction to the working scale, Gaussian denoising
+//   (b) grayscale     luminance, illumination correction (preprocess.hpp)
+//   (c) binarised     Otsu, adaptive or fixed threshold (threshold.hpp)
+//   (d) filled        opening, largest object, holes filled, base line (silhouette.hpp)
+//   (e) boundary      the outline, with the points each side fit uses highlighted
+//   (f) fit           the fitted lines and angles drawn on the input
+//
+// (The paper's Figure 6 fills holes before binarising; here it follows, see silhouette.hpp.)
+// Each side's boundary points between toe_fraction and apex_fraction of the pile height are fitted
+// by least squares, height = a + b x, and the one-sided angle is atan(|b|) (line_fit.hpp). All
+// lengths in the result are pixels of the original image, whatever the working scale.
+//
+// A photograph: measure_repose_image_file(path, options). A rendered view held in memory:
+// measure_repose_image(image, options, "view +X"). A binary silhouette (the renderer knows which
+// pixels are particles): measure_silhouette(mask, band, "view +X").
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "imaging/line_fit.hpp"
+#include "imaging/parameter.hpp"
+#include "imaging/preprocess.hpp"
+#include "imaging/silhouette.hpp"
+#include "imaging/threshold.hpp"
+
+namespace calbench::imaging {
+
+inline constexpr ParameterSpec working_max_spec{
+    "working_max_px", "px", 2400.0, 0.0, 1.0e6,
+    "longest side the image is reduced to before analysis (0: full resolution)"};
+
+/// Everything that can be chosen about the measurement; the defaults suit a photograph of a dark
+/// pile against a light backdrop or a rendered view.
+struct ReposeImageOptions {
+  /// Region of interest in pixels of the original image; empty means the whole frame. The pile
+  /// must lie inside it, the base line may be its bottom edge.
+  std::optional<cv::Rect> roi;
+  /// A 24 MP photograph resolves a stalk pile's surface to ~20 px per mm, far finer than the
+  /// surface roughness (5-15 mm stalks) that limits the fit, so the default analyses a copy of at
+  /// most 2400 px; this keeps a 24 MP image well under a second. Angles do not depend on the scale
+  /// (both axes are scaled by the same factor, and the fit is done back in original pixels).
+  double working_max_px = working_max_spec.default_value;
+  double denoise_sigma_px = denoise_sigma_spec.default_value;
+  IlluminationCorrection illumination = IlluminationCorrection::polynomial;
+  Polarity polarity = Polarity::automatic;
+  Threshold threshold;
+  double adaptive_contrast_gray = adaptive_contrast_spec.default_value;
+  double open_radius_px = open_radius_spec.default_value;
+  double min_area_fraction = min_area_spec.default_value;
+  SideBand band;
+
+  /// Throws std::invalid_argument naming `where`, the key and its range for any value out of range.
+  void validate(std::string_view where) const;
+};
+
+/// The parsed form of "x,y,w,h" (pixels, w and h positive); throws std::invalid_argument naming
+/// `where`, the text and what was expected.
+cv::Rect parse_roi(std::string_view text, std::string_view where);
+
+/// The images of stages (a)-(f), at the working scale; (a), (b), (f) are what the pipeline saw
+/// and drew, (c)-(e) are 8-bit masks or drawings on them. Stages after a failure stay empty.
+struct ReposeImageStages {
+  cv::Mat preprocessed, grayscale, binarised, filled, boundary, fit;
+  /// ("a_preprocessed", image), ... in stage order, leaving out empty stages.
+  std::vector<std::pair<std::string, cv::Mat>> named() const;
+};
+
+/// Writes each non-empty stage as DIR/STEM.a_preprocessed.png ... DIR/STEM.f_fit.png, each file
+/// through a temporary and a rename (no half-written image). Returns the paths written.
+std::vector<std::filesystem::path> write_stages(const ReposeImageStages& stages, const std::filesystem::path& dir,
+                                                const std::string& stem);
+
+struct ReposeImageResult {
+  /// Each side's line: height above the base line [px] against column x [px] of the original
+  /// image; angle_deg the one-sided angle of repose.
+  SideFit left, right;
+  double apex_x_px = 0.0, apex_y_px = 0.0;  ///< [px] top of the pile, original image coordinates
+  double base_y_px = 0.0;                   ///< [px] row coordinate of the base line
+  double height_px = 0.0;                   ///< [px] apex height above the base line
+  bool base_strip = false;                  ///< base line found as the top of a full-width strip
+  Polarity polarity = Polarity::dark;       ///< the polarity used (resolved if `auto` was asked)
+  double threshold_gray = 0.0;              ///< the global gray level of the binarisation
+  double working_scale = 1.0;               ///< working pixels per original pixel
+  cv::Size image_size;                      ///< [px] original image
+  double angle_deg() const { return 0.5 * (left.angle_deg + right.angle_deg); }  ///< mean of both sides
+};
+
+/// Measures the pile in `image` (8- or 16-bit; 1, 3 (BGR) or 4 (BGRA) channels). `where` names the
+/// image in messages. If `stages` is given, each stage image is stored in it as soon as it exists,
+/// so that after a failure the stages so far show why. Throws std::invalid_argument naming `where`
+/// for an unusable image: empty or unsupported type, an ROI outside it, no pile (uniform image,
+/// nothing classified, too small an object), a pile cut by the frame, or a side that cannot be fitted.
+ReposeImageResult measure_repose_image(const cv::Mat& image, const ReposeImageOptions& options, std::string_view where,
+                                       ReposeImageStages* stages = nullptr);
+
+/// The same for the image file at `path` (read with read_image, so a file that is not an image is
+/// an std::invalid_argument naming it).
+ReposeImageResult measure_repose_image_file(const std::filesystem::path& path, const ReposeImageOptions& options,
+                                            ReposeImageStages* stages = nullptr);
+
+/// Stages (d)-(f) only, for a silhouette such as a renderer's coverage mask: pile where coverage
+/// exceeds one half (above 127.5 for 8-bit, so a 0/255 mask; above 0.5 for floating point), then
+/// largest object, holes filled, the same apex and toe rule and line fits. No opening is applied
+/// (a rendered mask has no noise). Lengths in the result are pixels of the mask.
+ReposeImageResult measure_silhouette(const cv::Mat& mask, const SideBand& band, std::string_view where);
+
+}  // namespace calbench::imaging
