@@ -75,7 +75,8 @@ std::string fmt(const char* format, double v) {
   return buf;
 }
 
-std::string value(double v) { return std::isfinite(v) ? fmt("%.6g", v) : "-"; }
+std::string value(double v) { return std::isfinite(v) ? fmt("%.6g", v) : "n/a"; }
+std::string fixed(const char* format, double v) { return std::isfinite(v) ? fmt(format, v) : "n/a"; }
 std::string value(const std::optional<double>& v) { return v ? value(*v) : ""; }
 
 std::string p_value(const std::optional<double>& p) {
@@ -107,13 +108,13 @@ void print_report(const cal::Analysis& a, const std::string& file, std::ostream&
   const auto& s = a.fit;
   os << '\n'
      << pad("Std. Dev.", 16, true) << pad(value(s.std_dev), 12) << "    " << pad("R-Squared", 16, true)
-     << fmt("%.4f", s.r2) << '\n'
+     << fixed("%.4f", s.r2) << '\n'
      << pad("Mean", 16, true) << pad(value(s.mean), 12) << "    " << pad("Adj R-Squared", 16, true)
-     << fmt("%.4f", s.r2_adj) << '\n'
-     << pad("C.V. %", 16, true) << pad(fmt("%.2f", s.cv_percent), 12) << "    " << pad("Pred R-Squared", 16, true)
-     << fmt("%.4f", s.r2_pred) << '\n'
+     << fixed("%.4f", s.r2_adj) << '\n'
+     << pad("C.V. %", 16, true) << pad(fixed("%.2f", s.cv_percent), 12) << "    " << pad("Pred R-Squared", 16, true)
+     << fixed("%.4f", s.r2_pred) << '\n'
      << pad("PRESS", 16, true) << pad(value(s.press), 12) << "    " << pad("Adeq Precision", 16, true)
-     << fmt("%.3f", s.adeq_precision) << '\n';
+     << fixed("%.3f", s.adeq_precision) << '\n';
 
   os << "\nCoefficients (coded factors)\n"
      << pad("Term", 14, true) << pad("Estimate", 13) << pad("df", 4) << pad("Std. Error", 13) << pad("95% CI Low", 13)

@@ -148,7 +148,12 @@ Analysis analyze(const DataTable& table, const AnalysisOptions& options) {
   a.response = options.response;
   a.y = table.numeric_column(options.response);
 
-  const FileCoding file_coding = options.ranges.empty() ? coding_from_comments(table) : FileCoding{};
+  const FileCoding declared = coding_from_comments(table);
+  if (!options.ranges.empty() && !declared.factors.empty() && declared.columns_coded != options.coded_input)
+    throw std::invalid_argument(source + ": the ranges are for " + (options.coded_input ? "coded" : "actual") +
+                                " columns, but the file's '# " + (declared.columns_coded ? "coding" : "factor") +
+                                "' lines say its columns are " + (declared.columns_coded ? "coded" : "in actual units"));
+  const FileCoding file_coding = options.ranges.empty() ? declared : FileCoding{};
   const std::vector<Factor>& file_factors = file_coding.factors;
   const std::vector<std::string> columns = options.factor_columns.empty()
                                                ? default_factor_columns(table, options.response, file_factors)

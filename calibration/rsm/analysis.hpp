@@ -18,7 +18,8 @@
 //     `# coding NAME low=L high=H` lines (`rsm design --coded`) say the columns are coded and give
 //     the actual ranges; either way the file decides, whatever `coded_input` says. Otherwise the
 //     columns must be coded (`coded_input` true) and the actual-units model equals the coded one
-//     (factors with low = -1, high = +1).
+//     (factors with low = -1, high = +1). Ranges that contradict the file's lines (`coded_input`
+//     true for a `# factor` file, false for a `# coding` file) are an error.
 //  3. `snap_alpha`: after coding, every value whose magnitude rounds, to 2 decimals, to that of
 //     `snap_alpha` is replaced by +-snap_alpha exactly (papers print 1.68179 as 1.68).
 #include <optional>

@@ -72,6 +72,9 @@ TEST_CASE("a design file in actual units with '# factor' lines needs no ranges a
   o.snap_alpha.reset();
   const Analysis from_ranges = analyze(design, o);
   CHECK(from_ranges.fit.r2 == Approx(from_file.fit.r2).epsilon(1e-12));
+  // Ranges for coded columns contradict the file's '# factor' lines.
+  o.coded_input = true;
+  CHECK_THROWS_WITH(analyze(design, o), Catch::Contains("design.csv") && Catch::Contains("in actual units"));
 }
 
 TEST_CASE("a coded file with '# coding' lines gives the actual-units equation without ranges", "[statistics]") {
