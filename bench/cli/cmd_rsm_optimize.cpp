@@ -229,7 +229,10 @@ void run(const OptimizeArgs& a) {
        << '\n';
   }
   os << '\n';
-  if (set.is_surface) {
+  if (r.solutions.front().desirability <= 0) {
+    os << "No setting inside the bounds gives D > 0: some response stays outside its limits everywhere; the\n"
+          "solutions listed are those closest to the limits. Widen --lower/--upper or --bounds.\n";
+  } else if (set.is_surface) {
     os << "The optimum is not a point: the solutions with D >= " << fmt(set.threshold, "%.4f") << " form a "
        << set.dimension << "-D set (" << set.near_optimal_solutions << " distinct near-optimal solutions from "
        << set.near_optimal_starts << " starts); any one of them is an arbitrary choice. Its extent:\n";

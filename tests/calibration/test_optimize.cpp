@@ -323,3 +323,15 @@ TEST_CASE("the width of the eq. (10) surface does not depend on the seed or the 
     narrower += (reference.coded_max(i) - reference.coded_min(i)) - (sampled.coded_max(i) - sampled.coded_min(i));
   CHECK(narrower > 0.05);
 }
+
+TEST_CASE("when no setting reaches D > 0 the closest one to the limits is reported, not a surface", "[unit]") {
+  // y = x1 in [-1, 1] never reaches the limits [99, 101]; the search follows the distance to them.
+  const auto f = [](const Eigen::VectorXd& x) { return x(0); };
+  const auto p = plain(2, f, make_goal(Goal::target, 99, 101, 100));
+  const auto r = optimize_desirability(p, {8, 1});
+  CHECK(r.solutions[0].desirability == 0.0);
+  CHECK(r.solutions[0].coded(0) == Approx(1.0).margin(1e-6));
+  CHECK(r.optimal_set.near_optimal_starts == 0);
+  CHECK_FALSE(r.optimal_set.is_surface);
+  CHECK(r.optimal_set.dimension == 0);
+}
