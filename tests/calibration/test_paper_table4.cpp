@@ -257,3 +257,18 @@ TEST_CASE("the single-factor curves and two-factor surfaces have the shapes sect
     CHECK(grid.y_actual(0) == Approx(a.factors[static_cast<std::size_t>(second)].to_actual(-1.68)));
   }
 }
+
+// paper.toml [[notes]]: the text says insignificant terms were eliminated, yet eq. (10) keeps X2X3.
+TEST_CASE("backward elimination of the paper's model removes X2X3 alone, the term eq. (10) keeps", "[statistics]") {
+  AnalysisOptions options;
+  options.response = "Y";
+  options.snap_alpha = std::pow(8.0, 0.25);
+  options.reduce = true;
+  const Analysis reduced = analyze(DataTable::read(data_dir + "table3_ccd.csv"), options);
+  CHECK(reduced.eliminated == std::vector<std::string>{"X2X3"});
+  for (const auto& c : reduced.coefficients)
+    if (c.term != "Intercept") CHECK(c.p < options.alpha_out);
+  // Removing an orthogonal column leaves the others' estimates unchanged.
+  const Analysis full = paper_analysis();
+  CHECK(reduced.coded_model.coefficients(1) == Approx(full.coded_model.coefficients(1)).epsilon(1e-12));
+}
