@@ -203,6 +203,8 @@ void Simulation::compute_forces() {
   auto& history = neighbours_.history();
   const double dt = time_step_;
   const double t_now = time_;
+  // Only the EPSD rolling model reads the pair's rolling inertia; skip its divisions otherwise.
+  const bool needs_rolling_inertia = std::holds_alternative<contact::rolling::EpsdRolling>(law_.rolling);
 
 #pragma omp parallel num_threads(team)
   {
@@ -234,23 +236,28 @@ void Simulation::compute_forces() {
           continue;
         }
         const double distance = std::sqrt(distance_sq);
-        const Vec3 normal = d / distance;
+        const Vec3 normal = d * (1.0 / distance);
         const double overlap = reach - distance;
         const double arm_i = ri - 0.5 * overlap, arm_j = rj - 0.5 * overlap;
         const Vec3 relative_velocity = s.velocity[i] - s.velocity[j] -
                                        (arm_i * s.angular_velocity[i] + arm_j * s.angular_velocity[j]).cross(normal);
         const double mi = s.mass[i], mj = s.mass[j];
-        const double rolling_i = rolling_inertia_of(mi, ri), rolling_j = rolling_inertia_of(mj, rj);
+        double rolling_inertia = 0.0;
+        if (needs_rolling_inertia) {
+          const double rolling_i = rolling_inertia_of(mi, ri), rolling_j = rolling_inertia_of(mj, rj);
+          rolling_inertia = rolling_i * rolling_j / (rolling_i + rolling_j);
+        }
+        const double effective_radius = ri * rj / reach;
         const contact::ContactInput in{overlap,
-                                       std::sqrt(ri * rj / reach * overlap),
+                                       std::sqrt(effective_radius * overlap),
                                        normal,
                                        relative_velocity,
                                        s.angular_velocity[i] - s.angular_velocity[j],
-                                       ri * rj / reach,
+                                       effective_radius,
                                        mi * mj / (mi + mj),
                                        ri,
                                        rj,
-                                       rolling_i * rolling_j / (rolling_i + rolling_j),
+                                       rolling_inertia,
                                        dt,
                                        &table_.pair(s.material[i], s.material[j])};
         const contact::ContactOutput out = law_.evaluate(in, h);

@@ -30,6 +30,7 @@ void add(CLI::App& root) {
       return nlohmann::json{{"particle_steps_per_s", p.particle_steps_per_s},
                             {"steps", p.steps},
                             {"wall_seconds", p.wall_seconds},
+                            {"cpu_seconds", p.cpu_seconds},
                             {"neighbour_builds", p.neighbour_builds},
                             {"coordination_number", p.coordination_number}};
     };
@@ -49,11 +50,12 @@ void add(CLI::App& root) {
       return;
     }
     std::printf("calbench dem bench: %zu spheres, %d thread(s), dt = %.3g s\n", r.particles, r.threads, r.time_step);
-    std::printf("  settle: %zu steps in %.2f s = %.3g particle-steps/s (%zu neighbour builds)\n", r.settle.steps,
-                r.settle.wall_seconds, r.settle.particle_steps_per_s, r.settle.neighbour_builds);
-    std::printf("  bed:    %zu steps in %.2f s = %.3g particle-steps/s (%zu neighbour builds, Z = %.2f)\n",
-                r.bed.steps, r.bed.wall_seconds, r.bed.particle_steps_per_s, r.bed.neighbour_builds,
-                r.bed.coordination_number);
+    std::printf("  settle: %zu steps in %.2f s (cpu %.2f s) = %.3g particle-steps/s (%zu neighbour builds)\n",
+                r.settle.steps, r.settle.wall_seconds, r.settle.cpu_seconds, r.settle.particle_steps_per_s,
+                r.settle.neighbour_builds);
+    std::printf("  bed:    %zu steps in %.2f s (cpu %.2f s) = %.3g particle-steps/s (%zu neighbour builds, Z = %.2f)\n",
+                r.bed.steps, r.bed.wall_seconds, r.bed.cpu_seconds, r.bed.particle_steps_per_s,
+                r.bed.neighbour_builds, r.bed.coordination_number);
     std::printf("  bed at rest after %.3f s simulated, height %.1f mm; peak RSS %.1f MB (%.0f bytes/particle)\n",
                 r.settled_at, 1e3 * r.bed_height, r.peak_rss_bytes / 1e6,
                 static_cast<double>(r.peak_rss_bytes) / static_cast<double>(r.particles));

@@ -1,6 +1,7 @@
 #include "bench/dem_bench/benchmark.hpp"
 
 #include <sys/resource.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -25,6 +26,12 @@ double insertion_height(std::size_t n) {
 }
 
 }  // namespace
+
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 std::size_t peak_rss_bytes() {
   rusage usage{};
@@ -74,9 +81,10 @@ BenchmarkResult run_benchmark(const BenchmarkOptions& options) {
   auto timed = [&](std::size_t steps) {
     const std::size_t builds = sim.neighbour_list_builds();
     const auto start = std::chrono::steady_clock::now();
+    const double cpu_start = cpu_seconds();
     sim.run(steps);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    return PhaseResult{steps, seconds, static_cast<double>(steps * options.particles) / seconds,
+    return PhaseResult{steps, seconds, cpu_seconds() - cpu_start, static_cast<double>(steps * options.particles) / seconds,
                        sim.neighbour_list_builds() - builds, sim.coordination_number()};
   };
 

@@ -20,7 +20,8 @@ struct BenchmarkOptions {
 struct PhaseResult {
   std::size_t steps;
   double wall_seconds;
-  double particle_steps_per_s;
+  double cpu_seconds;           ///< process CPU time (all threads): shows how much the machine's load took away
+  double particle_steps_per_s;  ///< from wall time
   std::size_t neighbour_builds;
   double coordination_number;  ///< at the end of the phase
 };

@@ -14,7 +14,7 @@ namespace calbench::dem::contact::damping {
 struct HertzMindlinDamping {
   static constexpr const char* name = "hertz_mindlin";
   void evaluate(const ContactInput& in, ContactHistory&, ContactOutput& out) const {
-    static const double two_sqrt_five_sixths = 2.0 * std::sqrt(5.0 / 6.0);
+    const double two_sqrt_five_sixths = 1.8257418583505538;  // 2 sqrt(5/6)
     const double factor = -two_sqrt_five_sixths * in.pair->damping_ratio * std::sqrt(in.effective_mass);
     const double normal_speed = in.relative_velocity.dot(in.normal);
     out.normal_force -= factor * std::sqrt(out.normal_stiffness) * normal_speed;

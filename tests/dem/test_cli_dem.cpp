@@ -1,0 +1,111 @@
+// `calbench dem run` and `calbench dem bench` as a user meets them: bad scenario files are
+// refused with the file line, the key and what was expected.
+#include <sys/wait.h>
+
+#include <catch2/catch.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+
+namespace {
+
+struct Result {
+  int status;
+  std::string output;
+};
+
+Result run(const std::string& arguments) {
+  const std::string command = std::string(CALBENCH_EXE) + " " + arguments + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  REQUIRE(pipe);
+  std::string output;
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe)) output += buffer;
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+std::string example() {
+  std::ifstream in(std::string(CALBENCH_SOURCE_DIR) + "/bench/scenario/examples/settle_in_cylinder.toml");
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::string write_case(const std::string& name, const std::string& text) {
+  const auto dir = std::filesystem::temp_directory_path() / "calbench_dem_cli";
+  std::filesystem::create_directories(dir);
+  const auto path = dir / name;
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  REQUIRE(at != std::string::npos);
+  return text.replace(at, from.size(), to);
+}
+
+}  // namespace
+
+TEST_CASE("dem run refuses an unknown key with its line and a did-you-mean", "[cli]") {
+  const auto path = write_case("typo.toml", replaced(example(), "sliding_friction = 0.47", "sliding_fricton = 0.47"));
+  const auto r = run("dem run " + path + " --quiet");
+  CHECK(r.status == 2);
+  CHECK_THAT(r.output, Catch::Contains("typo.toml:"));
+  CHECK_THAT(r.output, Catch::Contains("sliding_fricton"));
+}
+
+TEST_CASE("dem run refuses a negative radius naming the key and the range", "[cli]") {
+  const auto path = write_case("radius.toml", replaced(example(), "radius = 0.0025", "radius = -0.0025"));
+  const auto r = run("dem run " + path + " --quiet");
+  CHECK(r.status == 2);
+  CHECK_THAT(r.output, Catch::Contains("radius.toml:"));
+  CHECK_THAT(r.output, Catch::Contains("insert[0].radius"));
+}
+
+TEST_CASE("dem run refuses a pair table with a missing pair, naming the pair", "[cli]") {
+  auto text = example();
+  const auto from = text.find("[[pair]]\nmaterials = [\"stalk\", \"steel\"]");
+  const auto to = text.find("[[pair]]", from + 1);
+  text.erase(from, to - from);
+  const auto r = run("dem run " + write_case("pairs.toml", text) + " --quiet");
+  CHECK(r.status == 2);
+  CHECK_THAT(r.output, Catch::Contains("'stalk'-'steel'"));
+}
+
+TEST_CASE("dem run refuses a time step above the stability limit and says why", "[cli]") {
+  const auto path = write_case("step.toml", replaced(example(), "time_step_fraction = 0.2", "time_step_fraction = 1.5"));
+  const auto r = run("dem run " + path + " --quiet");
+  CHECK(r.status == 2);
+  CHECK_THAT(r.output, Catch::Contains("step.toml:5"));
+  CHECK_THAT(r.output, Catch::Contains("150% of the Rayleigh time"));
+}
+
+TEST_CASE("dem run writes probes, VTK frames and a manifest", "[cli]") {
+  auto text = replaced(example(), "duration = 0.3 ", "duration = 0.02 ");
+  text = replaced(text, "count = 500", "count = 50");
+  const auto path = write_case("short.toml", text);
+  const auto out = std::filesystem::temp_directory_path() / "calbench_dem_cli" / "short-out";
+  std::filesystem::remove_all(out);
+  const auto r = run("dem run " + path + " --quiet --out " + out.string());
+  REQUIRE(r.status == 0);
+  CHECK(std::filesystem::exists(out / "manifest.json"));
+  CHECK(std::filesystem::exists(out / "vtk" / "spheres_00000.vtk"));
+  std::ifstream probes(out / "probes.csv");
+  std::string header;
+  std::getline(probes, header);
+  CHECK_THAT(header, Catch::StartsWith("time,spheres,kinetic_energy,coordination_number"));
+  std::ifstream vtk(out / "vtk" / "spheres_00000.vtk");
+  std::string first;
+  std::getline(vtk, first);
+  CHECK(first == "# vtk DataFile Version 3.0");
+}
+
+TEST_CASE("dem bench prints the JSON keys of the benchmark", "[cli]") {
+  const auto r = run("dem bench --n 200 --threads 1 --steps 50 --settle-time 0.02 --json");
+  REQUIRE(r.status == 0);
+  CHECK(std::regex_search(r.output, std::regex("\"settle\": \\{[^}]*\"particle_steps_per_s\": [0-9.e+]+")));
+  CHECK(std::regex_search(r.output, std::regex("\"bed\": \\{[^}]*\"particle_steps_per_s\": [0-9.e+]+")));
+  CHECK_THAT(r.output, Catch::Contains("\"peak_rss_bytes\""));
+}
