@@ -107,6 +107,7 @@ const void* Table::node(const std::string& key) const {
 
 std::string Table::where(const std::string& key) const {
   const toml::node* n = key.empty() ? static_cast<const toml::node*>(&as_table(table_)) : as_table(table_).get(key);
+  if (!n) n = &as_table(table_);  // a missing key: point at the table it belongs in
   const auto line = n ? n->source().begin.line : 0u;
   std::string out = doc_->source;
   if (line) {
