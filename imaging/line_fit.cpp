@@ -34,7 +34,12 @@ LineFit fit_line(std::span<const double> x, std::span<const double> y) {
   fit.points = n;
   fit.slope = sxy / sxx;
   fit.intercept = mean_y - fit.slope * mean_x;
-  const double ss_res = std::max(0.0, syy - fit.slope * sxy);
+  // Summed directly rather than as S_yy - b S_xy, which cancels catastrophically for a good fit.
+  double ss_res = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = (y[i] - mean_y) - fit.slope * (x[i] - mean_x);
+    ss_res += r * r;
+  }
   fit.r_squared = syy > 0.0 ? 1.0 - ss_res / syy : 0.0;
   fit.rms_residual = std::sqrt(ss_res / static_cast<double>(n));
   return fit;
