@@ -11,6 +11,13 @@ namespace calbench::imaging {
 /// is not an image format OpenCV can decode.
 cv::Mat read_image(const std::filesystem::path& path);
 
+/// As read_image, but a JPEG larger than `longest_px` along its longer side is decoded at 1/2, 1/4
+/// or 1/8 of its size (the largest reduction that keeps at least `longest_px`), which libjpeg does
+/// in the DCT domain at a fraction of the cost of a full decode. `original` receives the size of
+/// the full image (after EXIF rotation), so that positions can be given in its pixels. Other
+/// formats, or `longest_px` <= 0, are decoded in full.
+cv::Mat read_image_reduced(const std::filesystem::path& path, double longest_px, cv::Size& original);
+
 /// Encodes `image` in the format its extension names (.png, .jpg, .tif, ...) and writes it through
 /// a temporary file in the same folder and a rename, so a reader never sees a half-written image
 /// and a failed write leaves no file behind. Throws std::invalid_argument for an extension OpenCV

@@ -165,10 +165,9 @@ ReposeImageResult measure_binary(const cv::Mat& binary, const SilhouetteOptions&
   return r;
 }
 
-}  // namespace
-
-ReposeImageResult measure_repose_image(const cv::Mat& image, const ReposeImageOptions& options, std::string_view where,
-                                       ReposeImageStages* stages) {
+// `image` may be a reduced decode of an original of size `original` (same aspect ratio).
+ReposeImageResult measure(const cv::Mat& image, cv::Size original, const ReposeImageOptions& options,
+                          std::string_view where, ReposeImageStages* stages) {
   const std::string at(where);
   options.validate(at);
   if (image.empty()) throw std::invalid_argument(at + ": the image is empty");
@@ -206,8 +205,8 @@ ReposeImageResult measure_repose_image(const cv::Mat& image, const ReposeImageOp
                         std::max(1, static_cast<int>(std::lround(cropped.rows * scale))));
     cv::resize(cropped, working, size, 0, 0, cv::INTER_AREA);
   }
-  frame.scale_x = static_cast<double>(working.cols) / cropped.cols;
-  frame.scale_y = static_cast<double>(working.rows) / cropped.rows;
+  frame.scale_x = static_cast<double>(working.cols) / cropped.cols * image.cols / original.width;
+  frame.scale_y = static_cast<double>(working.rows) / cropped.rows * image.rows / original.height;
 
   const cv::Mat preprocessed = denoise(working, options.denoise_sigma_px);
   if (stages) stages->preprocessed = preprocessed;
@@ -231,14 +230,28 @@ ReposeImageResult measure_repose_image(const cv::Mat& image, const ReposeImageOp
   ReposeImageResult r = measure_binary(binary, silhouette_options, options.band, at, frame, working, stages);
   r.polarity = polarity;
   r.threshold_gray = level;
-  r.image_size = image.size();
+  r.image_size = original;
   return r;
+}
+
+}  // namespace
+
+ReposeImageResult measure_repose_image(const cv::Mat& image, const ReposeImageOptions& options, std::string_view where,
+                                       ReposeImageStages* stages) {
+  return measure(image, image.size(), options, where, stages);
 }
 
 ReposeImageResult measure_repose_image_file(const std::filesystem::path& path, const ReposeImageOptions& options,
                                             ReposeImageStages* stages) {
-  const cv::Mat image = read_image(path);
-  return measure_repose_image(image, options, "'" + path.string() + "'", stages);
+  std::string where(1, '\'');  // appended, not "'" + ...: GCC 12 warns falsely (-Wrestrict) on that
+  where.append(path.string()).push_back('\'');
+  if (options.roi) {  // the ROI is in pixels of the full image: decode it in full
+    const cv::Mat image = read_image(path);
+    return measure(image, image.size(), options, where, stages);
+  }
+  cv::Size original;
+  const cv::Mat image = read_image_reduced(path, options.working_max_px, original);
+  return measure(image, original, options, where, stages);
 }
 
 ReposeImageResult measure_silhouette(const cv::Mat& mask, const SideBand& band, std::string_view where) {

@@ -6,6 +6,8 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
@@ -53,6 +55,27 @@ int main(int argc, char** argv) {
   cv::imencode(".jpg", noisy, jpeg, {cv::IMWRITE_JPEG_QUALITY, 90});
   std::printf("image %d x %d px (%.1f MP), JPEG %.1f MB, true angles left %.2f right %.2f deg\n", width, height,
               width * static_cast<double>(height) / 1e6, jpeg.size() / 1e6, spec.left_angle_deg, spec.right_angle_deg);
+
+  // As `calbench image` sees it: from the file, where a JPEG is decoded at a reduced size if the
+  // working scale allows.
+  const auto file = std::filesystem::temp_directory_path() / "calbench_imaging_benchmark.jpg";
+  {
+    std::ofstream out(file, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(jpeg.data()), static_cast<std::streamsize>(jpeg.size()));
+  }
+  {
+    double best = 1e9;
+    im::ReposeImageResult r;
+    for (int i = 0; i < repeats; ++i) {
+      const auto t0 = Clock::now();
+      r = im::measure_repose_image_file(file, {});
+      best = std::min(best, seconds_since(t0));
+    }
+    std::printf("from the file, default options: read, decode and measure %.3f s (best of %d)  left %.3f (%+.3f)  right %.3f (%+.3f) deg\n",
+                best, repeats, r.left.angle_deg, r.left.angle_deg - spec.left_angle_deg, r.right.angle_deg,
+                r.right.angle_deg - spec.right_angle_deg);
+  }
+  std::filesystem::remove(file);
 
   for (const double working : {im::working_max_spec.default_value, 0.0}) {
     im::ReposeImageOptions options;

@@ -203,3 +203,28 @@ TEST_CASE("A rendered silhouette is measured directly, to the exact angles of it
   CHECK_THROWS_WITH(im::measure_silhouette(cv::Mat::zeros(100, 100, CV_8UC1), {}, "view +Y"),
                     Catch::Contains("view +Y") && Catch::Contains("no pile"));
 }
+
+TEST_CASE("A large JPEG is decoded at a reduced size and measured in the pixels of the full image", "[unit]") {
+  TemporaryFolder dir;
+  const auto pile = im::synthetic::make_pile_image(photograph(29.0, 31.0, false, 31));
+  cv::Mat large;
+  cv::resize(pile.image, large, cv::Size(2401, 1601), 0, 0, cv::INTER_CUBIC);  // odd sizes on purpose
+  const auto file = dir.path / "large.jpg";
+  im::write_image_atomically(file, large);
+  cv::Size original;
+  const cv::Mat reduced = im::read_image_reduced(file, 550.0, original);
+  CHECK(original == cv::Size(2401, 1601));
+  CHECK(reduced.size() == cv::Size(601, 401));  // 1/4, rounded up as libjpeg does
+  CHECK(im::read_image_reduced(file, 0.0, original).size() == cv::Size(2401, 1601));
+  im::ReposeImageOptions options;
+  options.working_max_px = 550.0;
+  const auto from_file = im::measure_repose_image_file(file, options);
+  const auto in_memory = im::measure_repose_image(im::read_image(file), options, "large");
+  CHECK(from_file.image_size == cv::Size(2401, 1601));
+  // The base line is a row of the working image, so the two reductions place it to within a
+  // working pixel (1 / working_scale = 4.4 px of the full image).
+  CHECK(from_file.base_y_px == Approx(in_memory.base_y_px).margin(1.0 / from_file.working_scale + 0.5));
+  CHECK(from_file.left.angle_deg == Approx(in_memory.left.angle_deg).margin(0.3));
+  CHECK(from_file.right.angle_deg == Approx(in_memory.right.angle_deg).margin(0.3));
+  CHECK(from_file.angle_deg() == Approx(30.0).margin(0.5));
+}
