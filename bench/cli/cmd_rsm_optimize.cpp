@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/cli/command.hpp"
+#include "bench/cli/rsm_model_options.hpp"
 #include "calibration/optimize/optimizer.hpp"
 #include "calibration/rsm/analysis.hpp"
 
@@ -26,20 +27,7 @@ namespace {
 
 namespace cal = calbench::calibration;
 
-struct OptimizeArgs {
-  // The model, as `rsm analyze` takes it.
-  std::string file;
-  std::string response;
-  std::string factors;
-  bool coded = false;
-  std::string actual_ranges;
-  std::string ranges;
-  std::optional<double> alpha_snap;
-  std::string model = "quadratic";
-  std::string terms;
-  bool reduce = false;
-  double alpha_out = 0.10;
-  bool no_hierarchy = false;
+struct OptimizeArgs : ModelArgs {
   // The goal and the search.
   std::optional<double> target;
   bool minimize = false;
@@ -55,39 +43,6 @@ struct OptimizeArgs {
   int solutions = 10;
   bool json = false;
 };
-
-std::vector<std::string> split_names(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream ss(text);
-  for (std::string item; std::getline(ss, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  if (out.empty()) throw InputError("--factors: empty; expected column names such as X1,X2,X3");
-  return out;
-}
-
-// The same reading of the model options as `rsm analyze` (bench/cli/cmd_rsm_analyze.cpp).
-cal::AnalysisOptions analysis_options(const OptimizeArgs& a, const cal::DataTable& table) {
-  cal::AnalysisOptions o;
-  o.response = a.response;
-  if (!a.factors.empty()) o.factor_columns = split_names(a.factors);
-  o.order = cal::parse_model_order(a.model);
-  o.terms = a.terms;
-  o.reduce = a.reduce;
-  o.alpha_out = a.alpha_out;
-  o.hierarchical = !a.no_hierarchy;
-  o.snap_alpha = a.alpha_snap;
-  if (!a.actual_ranges.empty()) {
-    o.ranges = cal::parse_factors(a.actual_ranges);
-    o.coded_input = false;
-  } else {
-    if (!a.ranges.empty()) o.ranges = cal::parse_factors(a.ranges);
-    o.coded_input = true;
-    const auto file_coding = cal::coding_from_comments(table);
-    if (a.coded && !file_coding.factors.empty() && !file_coding.columns_coded)
-      throw InputError(table.source() + ": --coded, but the file's '# factor' lines say its columns are in actual units");
-  }
-  return o;
-}
 
 // Design-Expert's default limits are the smallest and largest observed response; a target outside
 // them widens them to include it.
@@ -251,28 +206,7 @@ void add(CLI::App& root) {
   static OptimizeArgs args;
   auto* cmd = rsm.add_subcommand(
       "optimize", "Fit a response surface (as rsm analyze) and find the settings of highest desirability");
-  cmd->add_option("FILE", args.file, "CSV of runs (as for rsm analyze)")->required();
-  cmd->add_option("--response", args.response, "Column of the response")->required();
-  cmd->add_option("--factors", args.factors, "Factor columns, e.g. X1,X2,X3 (default as rsm analyze)");
-  auto* coded = cmd->add_flag("--coded", args.coded, "The factor columns hold coded values (the default without ranges)");
-  auto* actual = cmd->add_option("--actual-ranges", args.actual_ranges,
-                                 "The factor columns hold actual values, coded with these ranges: \"X1=0.16:0.48,...\"");
-  auto* ranges_opt = cmd->add_option("--ranges", args.ranges,
-                                     "Actual ranges of coded columns: \"X1=0.16:0.48,...\"");
-  actual->excludes(coded);
-  actual->excludes(ranges_opt);
-  cmd->add_option("--alpha-snap", args.alpha_snap,
-                  "Replace coded values that print as this to 2 decimals (e.g. 1.68) by +-it exactly (e.g. 1.68179)")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--model", args.model, "linear | 2fi | quadratic | cubic")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"linear", "2fi", "quadratic", "cubic"}));
-  cmd->add_option("--terms", args.terms, "Explicit term list instead of --model, e.g. \"X1,X2,X1X2,X1^2\"");
-  cmd->add_flag("--reduce", args.reduce, "Backward elimination of terms with p > --alpha-out");
-  cmd->add_option("--alpha-out", args.alpha_out, "p-value above which --reduce removes a term")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 1.0));
-  cmd->add_flag("--no-hierarchy", args.no_hierarchy, "Let --reduce remove a term contained in a remaining one");
+  add_model_options(*cmd, args);
 
   auto* target = cmd->add_option("--target", args.target, "Goal: reach this response value");
   auto* minimize = cmd->add_flag("--minimize", args.minimize, "Goal: the smallest response");
