@@ -10,7 +10,8 @@
 //     h = a + b x,   b = S_xh / S_xx,   a = mean(h) - b mean(x),   R^2 = 1 - SS_res / SS_tot,
 //
 // and the one-sided angle of repose is theta_left = atan(b_left), theta_right = atan(-b_right): the
-// slope of the fitted line is the tangent of the angle, as in the paper.
+// slope of the fitted line is the tangent of the angle, as in the paper. For a profile taken from
+// particle positions, pair opposite azimuthal sectors: x = -r for one and x = +r for the other.
 //
 // Apex and toe rule: only points with toe_fraction * H <= h <= apex_fraction * H are fitted, H being
 // the apex height. Defaults 0.15 and 0.85, because

@@ -43,11 +43,17 @@ std::string fixed(double value, int digits) {
   return buffer;
 }
 
+std::string short_number(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%g", value);
+  return buffer;
+}
+
 void add_numeric(CLI::App* cmd, const im::ParameterSpec& spec, double& target) {
   target = spec.default_value;
   cmd->add_option(dashed(spec.name), target,
-                  std::string(spec.doc) + " [" + std::string(spec.unit) + ", default " + fixed(spec.default_value, 2) +
-                      ", range " + fixed(spec.minimum, 2) + "-" + fixed(spec.maximum, 2) + "]");
+                  std::string(spec.doc) + " [" + std::string(spec.unit) + ", default " + short_number(spec.default_value) +
+                      ", range " + short_number(spec.minimum) + " to " + short_number(spec.maximum) + "]");
 }
 
 nlohmann::ordered_json to_json(const std::string& file, const im::ReposeImageResult& r) {
