@@ -71,7 +71,11 @@ TEST_CASE("calbench image exits with status 2 naming a bad file and prints no pa
   const auto roi = run_calbench("image " + good.string() + " --roi 0,0,50");
   CHECK(roi.status == 2);
   CHECK_THAT(roi.err, Catch::Contains("--roi"));
-  const auto cut = run_calbench("image " + good.string() + " --roi 0,500,1200,300");
+  const auto stages = dir.path / "stages";
+  const auto cut = run_calbench("image " + good.string() + " --roi 0,500,1200,300 --debug-dir " + stages.string());
   CHECK(cut.status == 2);
-  CHECK_THAT(cut.err, Catch::Contains("good.png") && Catch::Contains("top edge"));
+  CHECK_THAT(cut.err, Catch::Contains("good.png") && Catch::Contains("top edge") && Catch::Contains("stages so far"));
+  // The stages up to the failure are there to show why, each one whole.
+  CHECK(std::filesystem::exists(stages / "good.c_binarised.png"));
+  CHECK(!std::filesystem::exists(stages / "good.f_fit.png"));
 }

@@ -228,3 +228,22 @@ TEST_CASE("A large JPEG is decoded at a reduced size and measured in the pixels 
   CHECK(from_file.right.angle_deg == Approx(in_memory.right.angle_deg).margin(0.3));
   CHECK(from_file.angle_deg() == Approx(30.0).margin(0.5));
 }
+
+TEST_CASE("Gray, colour with alpha and 16-bit images give the same angles as the 8-bit colour image", "[unit]") {
+  const auto pile = im::synthetic::make_pile_image(photograph(27.0, 29.0, false, 41));
+  const auto reference = im::measure_repose_image(pile.image, {}, "bgr");
+  cv::Mat gray, bgra, wide;
+  cv::cvtColor(pile.image, gray, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(pile.image, bgra, cv::COLOR_BGR2BGRA);
+  pile.image.convertTo(wide, CV_16UC3, 257.0);
+  for (const auto& [name, image] : {std::pair{"gray", gray}, std::pair{"bgra", bgra}, std::pair{"16-bit", wide}}) {
+    INFO(name);
+    const auto r = im::measure_repose_image(image, {}, name);
+    CHECK(r.left.angle_deg == Approx(reference.left.angle_deg).margin(0.05));
+    CHECK(r.right.angle_deg == Approx(reference.right.angle_deg).margin(0.05));
+  }
+  cv::Mat floating;
+  pile.image.convertTo(floating, CV_32FC3);
+  CHECK_THROWS_WITH(im::measure_repose_image(floating, {}, "float.exr"),
+                    Catch::Contains("float.exr") && Catch::Contains("depth"));
+}
