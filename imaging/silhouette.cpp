@@ -63,7 +63,14 @@ Silhouette extract_silhouette(const cv::Mat& binary, const SilhouetteOptions& op
   const cv::Rect box(stats.at<int>(best, cv::CC_STAT_LEFT), stats.at<int>(best, cv::CC_STAT_TOP),
                      stats.at<int>(best, cv::CC_STAT_WIDTH), stats.at<int>(best, cv::CC_STAT_HEIGHT));
   const int last = binary.cols - 1;
-  const auto spans_frame = [&](int y) { return s.mask.at<uchar>(y, 0) && s.mask.at<uchar>(y, last); };
+  // A row spans the frame if it holds pile within a few pixels of both side edges: JPEG and blur
+  // fray a strip's ends at the frame, and a frayed row must not end the strip early.
+  const int fray = std::max(2, binary.cols / 200);
+  const auto spans_frame = [&](int y) {
+    const auto* row = s.mask.ptr<uchar>(y);
+    return std::any_of(row, row + fray, [](uchar v) { return v != 0; }) &&
+           std::any_of(row + last + 1 - fray, row + last + 1, [](uchar v) { return v != 0; });
+  };
   s.apex_row = box.y;
   s.base_row = box.y + box.height - 1;
   // A strip under the pile: the lowest row that spans the frame, searched in the object's lower
