@@ -1,6 +1,8 @@
 // `calbench rsm analyze` as a user runs it: the program itself, its JSON and its errors.
 #include <catch2/catch.hpp>
 
+#include "tests/support/run_command.hpp"
+
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -13,22 +15,9 @@
 
 namespace {
 
-struct Run {
-  int status = -1;
-  std::string out;  ///< stdout and stderr together
-};
+using Run = calbench::test::CommandResult;  // `out` holds stdout and stderr together
 
-Run run(const std::string& arguments) {
-  const std::string command = std::string(CALBENCH_EXE) + " " + arguments + " 2>&1";
-  Run r;
-  FILE* pipe = popen(command.c_str(), "r");
-  REQUIRE(pipe);
-  std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), buffer.size(), pipe)) r.out += buffer.data();
-  const int status = pclose(pipe);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+Run run(const std::string& arguments) { return calbench::test::run_calbench(arguments, {{}, true}); }
 
 const std::string table3 = std::string(CALBENCH_SOURCE_DIR) + "/data/cotton_stalk/table3_ccd.csv";
 const std::string paper_options = " --response Y --coded --ranges X1=0.16:0.48,X2=0.45:0.65,X3=0.10:0.20 --alpha-snap 1.68179";

@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include "tests/support/run_command.hpp"
+
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -11,30 +13,9 @@
 #include <vector>
 
 namespace {
-struct Run {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
+using Run = calbench::test::CommandResult;
 
-Run calbench(const std::string& args) {
-  const auto err_path = std::filesystem::temp_directory_path() / ("calbench_design_err_" + std::to_string(::getpid()));
-  const std::string cmd = std::string("\"") + CALBENCH_EXE + "\" " + args + " 2>\"" + err_path.string() + "\"";
-  Run r;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  REQUIRE(pipe);
-  char buf[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buf, 1, sizeof buf, pipe)) > 0) r.out.append(buf, n);
-  const int raw = ::pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  std::ifstream in(err_path);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  r.err = ss.str();
-  std::filesystem::remove(err_path);
-  return r;
-}
+Run run(const std::string& args) { return calbench::test::run_calbench(args); }
 
 std::vector<std::string> lines(const std::string& text) {
   std::vector<std::string> out;
@@ -68,7 +49,7 @@ const std::string paper_factors = "--factors \"X1=0.16:0.48,X2=0.45:0.65,X3=0.10
 }  // namespace
 
 TEST_CASE("rsm design ccd writes the paper's 20-run design with its coding in the header", "[cli]") {
-  const Run r = calbench("rsm design ccd " + paper_factors + " --alpha rotatable --center 6");
+  const Run r = run("rsm design ccd " + paper_factors + " --alpha rotatable --center 6");
   REQUIRE(r.status == 0);
   const auto all = lines(r.out);
   REQUIRE(all.size() >= 5);
@@ -102,15 +83,15 @@ TEST_CASE("rsm design randomises the run order by seed and writes the file atomi
   const auto dir = std::filesystem::temp_directory_path() / ("calbench_design_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const auto file = dir / "ccd.csv";
-  const Run a = calbench("rsm design ccd " + paper_factors + " --seed 7 --out \"" + file.string() + "\"");
+  const Run a = run("rsm design ccd " + paper_factors + " --seed 7 --out \"" + file.string() + "\"");
   REQUIRE(a.status == 0);
   CHECK(a.out.empty());
   std::ifstream in(file);
   std::ostringstream ss;
   ss << in.rdbuf();
   const std::string written = ss.str();
-  const Run b = calbench("rsm design ccd " + paper_factors + " --seed 7");
-  const Run c = calbench("rsm design ccd " + paper_factors + " --seed 8");
+  const Run b = run("rsm design ccd " + paper_factors + " --seed 7");
+  const Run c = run("rsm design ccd " + paper_factors + " --seed 8");
   CHECK(written == b.out);
   CHECK(b.out != c.out);
   const auto rows = data_rows(b.out);
@@ -131,29 +112,29 @@ TEST_CASE("rsm design randomises the run order by seed and writes the file atomi
 }
 
 TEST_CASE("rsm design covers every kind and --coded writes the coding as coding lines", "[cli]") {
-  const Run bbd = calbench("rsm design bbd " + paper_factors + " --center 3");
+  const Run bbd = run("rsm design bbd " + paper_factors + " --center 3");
   REQUIRE(bbd.status == 0);
   CHECK(data_rows(bbd.out).size() == 15);
-  const Run pb = calbench("rsm design pb " + paper_factors + " --runs 12");
+  const Run pb = run("rsm design pb " + paper_factors + " --runs 12");
   REQUIRE(pb.status == 0);
   CHECK(data_rows(pb.out).size() == 12);
-  const Run ff = calbench("rsm design factorial " + paper_factors + " --levels 3");
+  const Run ff = run("rsm design factorial " + paper_factors + " --levels 3");
   REQUIRE(ff.status == 0);
   CHECK(data_rows(ff.out).size() == 27);
-  const Run fr = calbench("rsm design fractional --factors \"A=0:1,B=0:1,C=0:1,D=0:1\" --generators D=ABC");
+  const Run fr = run("rsm design fractional --factors \"A=0:1,B=0:1,C=0:1,D=0:1\" --generators D=ABC");
   REQUIRE(fr.status == 0);
   CHECK(data_rows(fr.out).size() == 8);
   CHECK(fr.out.find("resolution=IV") != std::string::npos);
   CHECK(fr.out.find("# defining relation I = ABCD") != std::string::npos);
-  const Run lhs = calbench("rsm design lhs " + paper_factors + " --runs 10 --seed 1 --restarts 5");
+  const Run lhs = run("rsm design lhs " + paper_factors + " --runs 10 --seed 1 --restarts 5");
   REQUIRE(lhs.status == 0);
   CHECK(data_rows(lhs.out).size() == 10);
-  const Run sobol = calbench("rsm design sobol " + paper_factors + " --runs 4");
+  const Run sobol = run("rsm design sobol " + paper_factors + " --runs 4");
   REQUIRE(sobol.status == 0);
   const auto s = data_rows(sobol.out);
   REQUIRE(s.size() == 4);
   CHECK(std::stod(s[0][3]) == Approx(0.32));  // GSL's first Sobol point is the centre
-  const Run coded = calbench("rsm design ccd " + paper_factors + " --coded");
+  const Run coded = run("rsm design ccd " + paper_factors + " --coded");
   REQUIRE(coded.status == 0);
   CHECK(coded.out.find("# coding X1 low=0.16 high=0.48") != std::string::npos);
   CHECK(coded.out.find("# factor") == std::string::npos);
@@ -162,19 +143,19 @@ TEST_CASE("rsm design covers every kind and --coded writes the coding as coding 
 }
 
 TEST_CASE("rsm design rejects bad input with status 2 and a message naming it", "[cli]") {
-  const Run alpha = calbench("rsm design ccd " + paper_factors + " --alpha wide");
+  const Run alpha = run("rsm design ccd " + paper_factors + " --alpha wide");
   CHECK(alpha.status == 2);
   CHECK(alpha.err.find("'wide'") != std::string::npos);
-  const Run factors = calbench("rsm design ccd --factors \"X1=0.5:0.1\"");
+  const Run factors = run("rsm design ccd --factors \"X1=0.5:0.1\"");
   CHECK(factors.status == 2);
   CHECK(factors.err.find("X1") != std::string::npos);
-  const Run gens = calbench("rsm design fractional " + paper_factors + " --generators \"C=AQ\"");
+  const Run gens = run("rsm design fractional " + paper_factors + " --generators \"C=AQ\"");
   CHECK(gens.status == 2);
   CHECK(gens.err.find("'Q'") != std::string::npos);
-  const Run misplaced = calbench("rsm design bbd " + paper_factors + " --alpha face");
+  const Run misplaced = run("rsm design bbd " + paper_factors + " --alpha face");
   CHECK(misplaced.status == 2);
   CHECK(misplaced.err.find("--alpha does not apply to a bbd design") != std::string::npos);
-  const Run lhs = calbench("rsm design lhs " + paper_factors + " --runs 5");
+  const Run lhs = run("rsm design lhs " + paper_factors + " --runs 5");
   CHECK(lhs.status == 2);
   CHECK(lhs.err.find("--seed") != std::string::npos);
 }

@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include "tests/support/run_command.hpp"
+
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -11,31 +13,9 @@
 #include <nlohmann/json.hpp>
 
 namespace {
-struct Run {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
+using Run = calbench::test::CommandResult;
 
-Run calbench(const std::string& args) {
-  const auto err_path = std::filesystem::temp_directory_path() / ("calbench_optimize_err_" + std::to_string(::getpid()));
-  const std::string cmd = "cd \"" + std::string(CALBENCH_SOURCE_DIR) + "\" && \"" + CALBENCH_EXE + "\" " + args +
-                          " 2>\"" + err_path.string() + "\"";
-  Run r;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  REQUIRE(pipe);
-  char buf[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buf, 1, sizeof buf, pipe)) > 0) r.out.append(buf, n);
-  const int raw = ::pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  std::ifstream in(err_path);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  r.err = ss.str();
-  std::filesystem::remove(err_path);
-  return r;
-}
+Run run(const std::string& args) { return calbench::test::run_calbench(args, {CALBENCH_SOURCE_DIR, false}); }
 
 const std::string table3 =
     "rsm optimize data/cotton_stalk/table3_ccd.csv --response Y --coded "
@@ -49,7 +29,7 @@ double eq10(double x1, double x2, double x3) {
 }  // namespace
 
 TEST_CASE("rsm optimize on Table 3 reports distinct settings at 26.45 deg on a 2-D surface", "[cli]") {
-  const Run r = calbench(table3 + " --target 26.45 --json");
+  const Run r = run(table3 + " --target 26.45 --json");
   INFO(r.err);
   REQUIRE(r.status == 0);
   const auto j = nlohmann::json::parse(r.out);
@@ -93,11 +73,11 @@ TEST_CASE("rsm optimize on Table 3 reports distinct settings at 26.45 deg on a 2
 }
 
 TEST_CASE("rsm optimize is reproducible by seed and narrows to given bounds", "[cli]") {
-  const Run a = calbench(table3 + " --target 26.45 --json --seed 5 --starts 16");
-  const Run b = calbench(table3 + " --target 26.45 --json --seed 5 --starts 16");
+  const Run a = run(table3 + " --target 26.45 --json --seed 5 --starts 16");
+  const Run b = run(table3 + " --target 26.45 --json --seed 5 --starts 16");
   REQUIRE(a.status == 0);
   CHECK(a.out == b.out);
-  const Run narrow = calbench(table3 + " --target 26.45 --json --bounds \"X1=0.40:0.48,X3=0.15:0.17\"");
+  const Run narrow = run(table3 + " --target 26.45 --json --bounds \"X1=0.40:0.48,X3=0.15:0.17\"");
   REQUIRE(narrow.status == 0);
   const auto j = nlohmann::json::parse(narrow.out);
   for (const auto& s : j.at("solutions")) {
@@ -106,21 +86,21 @@ TEST_CASE("rsm optimize is reproducible by seed and narrows to given bounds", "[
     CHECK(s.at("predicted").get<double>() == Approx(26.45).margin(0.01));
   }
   CHECK(j.at("bounds").at("X1").at("low").get<double>() == 0.40);
-  const Run text = calbench(table3 + " --target 26.45");
+  const Run text = run(table3 + " --target 26.45");
   REQUIRE(text.status == 0);
   CHECK(text.out.find("2-D set") != std::string::npos);
 }
 
 TEST_CASE("rsm optimize rejects a missing goal and unknown bounds with status 2", "[cli]") {
-  const Run none = calbench(table3);
+  const Run none = run(table3);
   CHECK(none.status == 2);
   CHECK(none.err.find("--target") != std::string::npos);
-  const Run bounds = calbench(table3 + " --target 26.45 --bounds \"X9=0:1\"");
+  const Run bounds = run(table3 + " --target 26.45 --bounds \"X9=0:1\"");
   CHECK(bounds.status == 2);
   CHECK(bounds.err.find("'X9'") != std::string::npos);
-  const Run far = calbench(table3 + " --target 80");
+  const Run far = run(table3 + " --target 80");
   CHECK(far.status == 0);  // reachable nowhere: reported with D < 1, not an error
-  const auto j = nlohmann::json::parse(calbench(table3 + " --target 80 --json").out);
+  const auto j = nlohmann::json::parse(run(table3 + " --target 80 --json").out);
   CHECK(j.at("solutions").at(0).at("desirability").get<double>() < 0.5);
   CHECK_FALSE(j.at("surface").at("is_surface").get<bool>());
 }
@@ -129,7 +109,7 @@ namespace {
 // Writes an `rsm design ccd` file (actual or --coded values) with eq. (10) appended as column Y.
 std::filesystem::path design_with_eq10(const std::filesystem::path& dir, bool coded) {
   const auto design = dir / (coded ? "coded.csv" : "actual.csv");
-  const Run d = calbench("rsm design ccd --factors \"X1=0.16:0.48,X2=0.45:0.65,X3=0.10:0.20\" --seed 3" +
+  const Run d = run("rsm design ccd --factors \"X1=0.16:0.48,X2=0.45:0.65,X3=0.10:0.20\" --seed 3" +
                          std::string(coded ? " --coded" : "") + " --out \"" + design.string() + "\"");
   REQUIRE(d.status == 0);
   const double low[] = {0.16, 0.45, 0.10}, high[] = {0.48, 0.65, 0.20};
@@ -172,7 +152,7 @@ TEST_CASE("a design file of rsm design, with eq. (10) as its response, optimises
   for (bool coded : {false, true}) {
     INFO((coded ? "coded" : "actual") << " design file");
     const auto data = design_with_eq10(dir, coded);
-    const Run r = calbench("rsm optimize \"" + data.string() + "\" --response Y --target 26.45 --json --solutions 20");
+    const Run r = run("rsm optimize \"" + data.string() + "\" --response Y --target 26.45 --json --solutions 20");
     INFO(r.err);
     REQUIRE(r.status == 0);
     const auto j = nlohmann::json::parse(r.out);

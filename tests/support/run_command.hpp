@@ -19,13 +19,20 @@ struct CommandResult {
   std::string err;  ///< standard error
 };
 
+struct CommandOptions {
+  std::string working_directory;  ///< run there (empty: the test's own working directory)
+  bool merge_stderr = false;      ///< standard error into `out`, interleaved as a terminal shows it
+};
+
 /// Runs `arguments` appended to the calbench executable's path (CALBENCH_EXE).
-inline CommandResult run_calbench(const std::string& arguments) {
+inline CommandResult run_calbench(const std::string& arguments, const CommandOptions& options = {}) {
   namespace fs = std::filesystem;
   static int counter = 0;
   const fs::path err_file =
       fs::temp_directory_path() / ("calbench_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + ".err");
-  const std::string command = std::string(CALBENCH_EXE) + " " + arguments + " 2>" + err_file.string();
+  std::string command = "\"" + std::string(CALBENCH_EXE) + "\" " + arguments +
+                        (options.merge_stderr ? " 2>&1" : " 2>\"" + err_file.string() + "\"");
+  if (!options.working_directory.empty()) command = "cd \"" + options.working_directory + "\" && " + command;
   CommandResult r;
   FILE* pipe = ::popen(command.c_str(), "r");
   if (!pipe) return r;
