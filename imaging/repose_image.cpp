@@ -208,9 +208,10 @@ ReposeImageResult measure(const cv::Mat& image, cv::Size original, const ReposeI
   frame.scale_x = static_cast<double>(working.cols) / cropped.cols * image.cols / original.width;
   frame.scale_y = static_cast<double>(working.rows) / cropped.rows * image.rows / original.height;
 
-  const cv::Mat preprocessed = denoise(working, options.denoise_sigma_px);
-  if (stages) stages->preprocessed = preprocessed;
-  const cv::Mat gray = to_grayscale(preprocessed);
+  // Smoothing the luminance equals smoothing each colour and then taking the luminance (both are
+  // linear), at a third of the cost, so stage (a) shows the framed input and (b) the smoothed gray.
+  if (stages) stages->preprocessed = working;
+  const cv::Mat gray = denoise(to_grayscale(working), options.denoise_sigma_px);
   cv::Scalar mean, deviation;
   cv::meanStdDev(gray, mean, deviation);
   if (deviation[0] < 2.0) {

@@ -3,8 +3,8 @@
 // One instrument for photographs and for rendered simulation views, so that simulation and
 // reality are measured alike.
 //
-//   (a) preprocessed  region of interest, reduction to the working scale, Gaussian denoising
-//   (b) grayscale     luminance, illumination correction (preprocess.hpp)
+//   (a) preprocessed  region of interest, reduction to the working scale
+//   (b) grayscale     luminance, Gaussian denoising, illumination correction (preprocess.hpp)
 //   (c) binarised     Otsu, adaptive or fixed threshold (threshold.hpp)
 //   (d) filled        opening, largest object, holes filled, base line (silhouette.hpp)
 //   (e) boundary      the outline, with the points each side fit uses highlighted

@@ -48,10 +48,13 @@ Silhouette extract_silhouette(const cv::Mat& binary, const SilhouetteOptions& op
     throw std::invalid_argument(at + ": no pile found: the largest object covers " + percent(best_area / frame) +
                                 " of the frame, at least " + percent(options.min_area_fraction) + " expected");
 
-  // Holes: the outer contour of the object, drawn filled.
-  const cv::Mat object = labels == best;
+  // Holes: the outer contour of the object, drawn filled. Within its bounding box only, which for
+  // a large photograph is much less than the frame.
+  const cv::Rect box(stats.at<int>(best, cv::CC_STAT_LEFT), stats.at<int>(best, cv::CC_STAT_TOP),
+                     stats.at<int>(best, cv::CC_STAT_WIDTH), stats.at<int>(best, cv::CC_STAT_HEIGHT));
+  const cv::Mat object = labels(box) == best;
   std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(object, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  cv::findContours(object, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, box.tl());
   const auto largest = std::max_element(contours.begin(), contours.end(), [](const auto& a, const auto& b) {
     return std::fabs(cv::contourArea(a)) < std::fabs(cv::contourArea(b));
   });
@@ -60,8 +63,6 @@ Silhouette extract_silhouette(const cv::Mat& binary, const SilhouetteOptions& op
   s.mask = cv::Mat::zeros(binary.size(), CV_8UC1);
   cv::drawContours(s.mask, std::vector<std::vector<cv::Point>>{s.contour}, 0, cv::Scalar(255), cv::FILLED, cv::LINE_8);
 
-  const cv::Rect box(stats.at<int>(best, cv::CC_STAT_LEFT), stats.at<int>(best, cv::CC_STAT_TOP),
-                     stats.at<int>(best, cv::CC_STAT_WIDTH), stats.at<int>(best, cv::CC_STAT_HEIGHT));
   const int last = binary.cols - 1;
   // A row spans the frame if it holds pile within a few pixels of both side edges: JPEG and blur
   // fray a strip's ends at the frame, and a frayed row must not end the strip early.

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <vector>
@@ -64,15 +65,18 @@ int main(int argc, char** argv) {
     out.write(reinterpret_cast<const char*>(jpeg.data()), static_cast<std::streamsize>(jpeg.size()));
   }
   {
-    double best = 1e9;
+    // CPU time beside wall time: on a shared machine the wall time depends on the other load.
+    double best = 1e9, best_cpu = 1e9;
     im::ReposeImageResult r;
     for (int i = 0; i < repeats; ++i) {
       const auto t0 = Clock::now();
+      const std::clock_t c0 = std::clock();
       r = im::measure_repose_image_file(file, {});
       best = std::min(best, seconds_since(t0));
+      best_cpu = std::min(best_cpu, static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC);
     }
-    std::printf("from the file, default options: read, decode and measure %.3f s (best of %d)  left %.3f (%+.3f)  right %.3f (%+.3f) deg\n",
-                best, repeats, r.left.angle_deg, r.left.angle_deg - spec.left_angle_deg, r.right.angle_deg,
+    std::printf("from the file, default options: read, decode and measure %.3f s wall, %.3f s CPU (best of %d)  left %.3f (%+.3f)  right %.3f (%+.3f) deg\n",
+                best, best_cpu, repeats, r.left.angle_deg, r.left.angle_deg - spec.left_angle_deg, r.right.angle_deg,
                 r.right.angle_deg - spec.right_angle_deg);
   }
   std::filesystem::remove(file);
