@@ -222,8 +222,12 @@ void Simulation::compute_forces() {
 
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
-      const Vec3 xi = s.position[i];
-      const double ri = s.radius[i];
+      // Everything of sphere i is loaded once and its force summed locally: the compiler cannot
+      // prove that writes to force[j] leave sphere i's fields alone.
+      const Vec3 xi = s.position[i], vi = s.velocity[i], wi = s.angular_velocity[i];
+      const double ri = s.radius[i], mi = s.mass[i];
+      const material::MixedPair* pair_row = &table_.pair(s.material[i], 0);
+      Vec3 force_i = Vec3::Zero(), torque_i = Vec3::Zero();
       for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k) {
         const std::uint32_t j = list[k];
         const Vec3 d = xi - s.position[j];
@@ -239,9 +243,9 @@ void Simulation::compute_forces() {
         const Vec3 normal = d * (1.0 / distance);
         const double overlap = reach - distance;
         const double arm_i = ri - 0.5 * overlap, arm_j = rj - 0.5 * overlap;
-        const Vec3 relative_velocity = s.velocity[i] - s.velocity[j] -
-                                       (arm_i * s.angular_velocity[i] + arm_j * s.angular_velocity[j]).cross(normal);
-        const double mi = s.mass[i], mj = s.mass[j];
+        const Vec3 wj = s.angular_velocity[j];
+        const Vec3 relative_velocity = vi - s.velocity[j] - (arm_i * wi + arm_j * wj).cross(normal);
+        const double mj = s.mass[j];
         double rolling_inertia = 0.0;
         if (needs_rolling_inertia) {
           const double rolling_i = rolling_inertia_of(mi, ri), rolling_j = rolling_inertia_of(mj, rj);
@@ -252,23 +256,25 @@ void Simulation::compute_forces() {
                                        std::sqrt(effective_radius * overlap),
                                        normal,
                                        relative_velocity,
-                                       s.angular_velocity[i] - s.angular_velocity[j],
+                                       wi - wj,
                                        effective_radius,
                                        mi * mj / (mi + mj),
                                        ri,
                                        rj,
                                        rolling_inertia,
                                        dt,
-                                       &table_.pair(s.material[i], s.material[j])};
+                                       pair_row + s.material[j]};
         const contact::ContactOutput out = law_.evaluate(in, h);
         const Vec3 f = out.normal_force * normal + out.tangential_force;
         const Vec3 normal_cross_tangential = normal.cross(out.tangential_force);
-        force[i] += f;
+        force_i += f;
         force[j] -= f;
-        torque[i] += out.rolling_torque_i - arm_i * normal_cross_tangential;
+        torque_i += out.rolling_torque_i - arm_i * normal_cross_tangential;
         torque[j] += out.rolling_torque_j - arm_j * normal_cross_tangential;
         ++buffer.contacts;
       }
+      force[i] += force_i;
+      torque[i] += torque_i;
     }
 
 #pragma omp for schedule(static)

@@ -43,8 +43,10 @@ void add(CLI::App& root) {
                                   {"settled_at", r.settled_at},
                                   {"bed_height", r.bed_height},
                                   {"peak_rss_bytes", r.peak_rss_bytes},
+                                  {"baseline_rss_bytes", r.baseline_rss_bytes},
                                   {"peak_rss_bytes_per_particle",
-                                   static_cast<double>(r.peak_rss_bytes) / static_cast<double>(r.particles)}}
+                                   static_cast<double>(r.peak_rss_bytes - r.baseline_rss_bytes) /
+                                       static_cast<double>(r.particles)}}
                        .dump(2)
                 << '\n';
       return;
@@ -56,9 +58,10 @@ void add(CLI::App& root) {
     std::printf("  bed:    %zu steps in %.2f s (cpu %.2f s) = %.3g particle-steps/s (%zu neighbour builds, Z = %.2f)\n",
                 r.bed.steps, r.bed.wall_seconds, r.bed.cpu_seconds, r.bed.particle_steps_per_s,
                 r.bed.neighbour_builds, r.bed.coordination_number);
-    std::printf("  bed at rest after %.3f s simulated, height %.1f mm; peak RSS %.1f MB (%.0f bytes/particle)\n",
-                r.settled_at, 1e3 * r.bed_height, r.peak_rss_bytes / 1e6,
-                static_cast<double>(r.peak_rss_bytes) / static_cast<double>(r.particles));
+    std::printf("  bed at rest after %.3f s simulated, height %.1f mm; peak RSS %.1f MB, of which the program "
+                "%.1f MB: %.0f bytes/particle\n",
+                r.settled_at, 1e3 * r.bed_height, r.peak_rss_bytes / 1e6, r.baseline_rss_bytes / 1e6,
+                static_cast<double>(r.peak_rss_bytes - r.baseline_rss_bytes) / static_cast<double>(r.particles));
   });
 }
 

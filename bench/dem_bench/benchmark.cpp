@@ -44,6 +44,7 @@ BenchmarkResult run_benchmark(const BenchmarkOptions& options) {
   if (options.threads < 1) throw std::invalid_argument("--threads " + std::to_string(options.threads) + ": expected at least 1");
   if (options.steps < 1) throw std::invalid_argument("--steps 0: expected at least 1");
 
+  const std::size_t baseline_rss = peak_rss_bytes();
   material::PairTable table;
   table.add_material({"stalk", 326.0, 1e7, 0.35});
   material::PairParameters pair;
@@ -114,6 +115,7 @@ BenchmarkResult run_benchmark(const BenchmarkOptions& options) {
     result.bed_height = std::max(result.bed_height, sim.spheres().position[i].z() + radius);
   result.bed = timed(options.steps);
   result.peak_rss_bytes = peak_rss_bytes();
+  result.baseline_rss_bytes = baseline_rss;
   return result;
 }
 

@@ -34,6 +34,7 @@ struct BenchmarkResult {
   double settled_at;         ///< [s] simulated time when the bed phase started
   double bed_height;         ///< [m] highest sphere top at the start of the bed phase
   std::size_t peak_rss_bytes;
+  std::size_t baseline_rss_bytes;  ///< peak RSS before the simulation was built (the program itself)
 };
 
 /// Runs the benchmark case. Throws std::invalid_argument for a bad option (naming it).

@@ -4,6 +4,8 @@
 #   bench/dem_bench/compare.sh CALBENCH_EXE [STEPS] [N...]      e.g. compare.sh build/release/bench/calbench 2000 5000 50000
 # Each row: calbench first (it decides when the bed is at rest), then LIGGGHTS with the same
 # time step, insertion height and number of settling steps. Threads: 1 and 2 (LIGGGHTS: mpirun -np 2).
+# REPEAT (default 2) runs of each code alternate and the best of each is kept: on a shared
+# machine the slowest runs measure the neighbours, not the code.
 set -euo pipefail
 exe=${1:?path of the calbench program}
 steps=${2:-2000}
@@ -17,27 +19,32 @@ loop_time() {  # the n-th "Loop time of T on P procs for S steps" after a CALBEN
   awk -v marker="$2" '$0 ~ marker {found=1; next} found && /^Loop time of/ {print $4; exit}' "$1"
 }
 
-printf '%-7s %-3s | %-10s %-10s | %-10s %-10s | %-6s %-6s | %s\n' N thr "calbench" "LIGGGHTS" "calbench" "LIGGGHTS" ratio ratio "calbench peak RSS"
+printf '%-7s %-3s | %-10s %-10s | %-10s %-10s | %-6s %-6s | %s\n' N thr "calbench" "LIGGGHTS" "calbench" "LIGGGHTS" ratio ratio "calbench peak RSS beyond the program"
 printf '%-7s %-3s | %-21s | %-21s | %-13s |\n' "" "" "settle [M p-steps/s]" "bed [M p-steps/s]" "settle  bed"
 for n in "${sizes[@]}"; do
   for threads in 1 2; do
-    json=$("$exe" dem bench --n "$n" --threads "$threads" --steps "$steps" --json)
-    read -r dt settled_at rss s_ours b_ours < <(python3 -c '
+    s_ours=0; b_ours=0; s_lig=0; b_lig=0
+    for repeat in $(seq "${REPEAT:-2}"); do
+      json=$("$exe" dem bench --n "$n" --threads "$threads" --steps "$steps" --json)
+      read -r dt settled_at rss s b < <(python3 -c '
 import json,sys; d=json.loads(sys.stdin.read())
-print(d["time_step"], d["settled_at"], d["peak_rss_bytes"], d["settle"]["particle_steps_per_s"], d["bed"]["particle_steps_per_s"])' <<<"$json")
-    zins=$(python3 -c "import math; n=$n; r=2.5e-3; print(n*4/3*math.pi*r**3/0.25/(math.pi*(0.05-r)**2)+2*r)")
-    settle=$(python3 -c "print(max(1, round($settled_at/$dt) - $steps - 1))")
-    runner=(liggghts)
-    px=1
-    if [ "$threads" = 2 ]; then runner=(mpirun --allow-run-as-root --oversubscribe -np 2 liggghts); px=2; fi
-    (cd "$work" && OMP_NUM_THREADS=1 "${runner[@]}" -in "$here/liggghts/in.bench" -var N "$n" -var DT "$dt" \
-        -var ZINS "$zins" -var STEPS "$steps" -var SETTLE "$settle" -var PX "$px" -log none > "out_${n}_${threads}.txt" 2>&1)
-    out="$work/out_${n}_${threads}.txt"
-    s_lig=$(python3 -c "print($n*$steps/$(loop_time "$out" "CALBENCH settle phase"))")
-    b_lig=$(python3 -c "print($n*$steps/$(loop_time "$out" "CALBENCH bed phase"))")
+print(d["time_step"], d["settled_at"], d["peak_rss_bytes_per_particle"], d["settle"]["particle_steps_per_s"], d["bed"]["particle_steps_per_s"])' <<<"$json")
+      s_ours=$(python3 -c "print(max($s_ours, $s))"); b_ours=$(python3 -c "print(max($b_ours, $b))")
+      zins=$(python3 -c "import math; n=$n; r=2.5e-3; print(n*4/3*math.pi*r**3/0.25/(math.pi*(0.05-r)**2)+2*r)")
+      settle=$(python3 -c "print(max(1, round($settled_at/$dt) - $steps - 1))")
+      runner=(liggghts)
+      px=1
+      if [ "$threads" = 2 ]; then runner=(mpirun --allow-run-as-root --oversubscribe -np 2 liggghts); px=2; fi
+      out="$work/out_${n}_${threads}.txt"
+      (cd "$work" && OMP_NUM_THREADS=1 "${runner[@]}" -in "$here/liggghts/in.bench" -var N "$n" -var DT "$dt" \
+          -var ZINS "$zins" -var STEPS "$steps" -var SETTLE "$settle" -var PX "$px" -log none > "$out" 2>&1)
+      s_lig=$(python3 -c "print(max($s_lig, $n*$steps/$(loop_time "$out" "CALBENCH settle phase")))")
+      b_lig=$(python3 -c "print(max($b_lig, $n*$steps/$(loop_time "$out" "CALBENCH bed phase")))")
+    done
     python3 -c "
 n,t,so,sl,bo,bl,rss=$n,$threads,$s_ours,$s_lig,$b_ours,$b_lig,$rss
-print(f'{n:<7} {t:<3} | {so/1e6:<10.2f} {sl/1e6:<10.2f} | {bo/1e6:<10.2f} {bl/1e6:<10.2f} | {so/sl:<6.2f} {bo/bl:<6.2f} | {rss/1e6:.1f} MB = {rss/n:.0f} B/particle')"
+print(f'{n:<7} {t:<3} | {so/1e6:<10.2f} {sl/1e6:<10.2f} | {bo/1e6:<10.2f} {bl/1e6:<10.2f} | {so/sl:<6.2f} {bo/bl:<6.2f} | {rss:.0f} B/particle')"
   done
 done
+echo "best of ${REPEAT:-2} alternating runs per code"
 echo "machine load while running (others share the cores): $(cut -d' ' -f1-3 /proc/loadavg)"
