@@ -1,6 +1,7 @@
 # One Catch2 executable per source folder (tests/<folder>/ mirrors <folder>/). Every test case
 # carries one of the label tags below; each becomes a ctest label, so `ctest -L physics` or
-# `ctest -LE slow` select by kind. The default suite (the test presets) leaves out `slow`.
+# `ctest -LE slow` select by kind; select a folder by name, `ctest -R '^dem/'` (catch_discover_tests
+# cannot pass a list of labels). The default suite (the test presets) leaves out `slow`.
 include(Catch)
 set(CALBENCH_TEST_LABELS unit statistics physics cli slow)
 
@@ -25,12 +26,12 @@ function(calbench_add_test_folder folder)
   set(unlabelled "")
   foreach(label IN LISTS CALBENCH_TEST_LABELS)
     catch_discover_tests(${target} TEST_SPEC "[${label}]" TEST_PREFIX "${folder}/${label}: "
-                         PROPERTIES LABELS "${label};${folder}" TIMEOUT 1500)
+                         PROPERTIES LABELS ${label} TIMEOUT 1500)
     string(APPEND unlabelled "~[${label}]")
   endforeach()
   # A test case without a label tag still runs, under the label `unlabelled`.
   catch_discover_tests(${target} TEST_SPEC "${unlabelled}" TEST_PREFIX "${folder}/unlabelled: "
-                       PROPERTIES LABELS "unlabelled;${folder}")
+                       PROPERTIES LABELS unlabelled)
 endfunction()
 
 calbench_add_test_folder(calibration LINK calbench_calibration calbench_data)

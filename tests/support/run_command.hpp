@@ -30,9 +30,14 @@ inline CommandResult run_calbench(const std::string& arguments, const CommandOpt
   static int counter = 0;
   const fs::path err_file =
       fs::temp_directory_path() / ("calbench_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + ".err");
-  std::string command = "\"" + std::string(CALBENCH_EXE) + "\" " + arguments +
-                        (options.merge_stderr ? " 2>&1" : " 2>\"" + err_file.string() + "\"");
-  if (!options.working_directory.empty()) command = "cd \"" + options.working_directory + "\" && " + command;
+  // Built by appending: GCC 12 warns falsely (-Wrestrict) on chains of string literals and '+'.
+  std::string command;
+  if (!options.working_directory.empty()) command.append("cd \"").append(options.working_directory).append("\" && ");
+  command.append("\"").append(CALBENCH_EXE).append("\" ").append(arguments);
+  if (options.merge_stderr)
+    command.append(" 2>&1");
+  else
+    command.append(" 2>\"").append(err_file.string()).append("\"");
   CommandResult r;
   FILE* pipe = ::popen(command.c_str(), "r");
   if (!pipe) return r;
