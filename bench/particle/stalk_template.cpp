@@ -35,6 +35,7 @@ dem::particle::Level read_level(const config::Table& t) {
       throw std::invalid_argument(t.where("ring_spheres") + ": key 'ring_spheres': expected 0 to 10000, got " +
                                   std::to_string(m.ring_spheres));
     m.axial = t.boolean("axial", true);
+    m.match_transverse_inertia = t.boolean("match_transverse_inertia", false);
     // Optional without ring spheres (it is then unused), so switching rings off needs no other edit.
     m.ring_radius_fraction = m.ring_spheres > 0 ? t.number_in("ring_radius_fraction", 1e-3, 0.999)
                                                 : t.number_in("ring_radius_fraction", 1e-3, 0.999, 0.5);

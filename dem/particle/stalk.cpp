@@ -78,12 +78,13 @@ void build_shell_and_core(StalkParticle& p, const ShellAndCore& m, double scale,
       }
 }
 
-void place_layered_rings(StalkParticle& p, const LayeredRings& m, double r) {
+// Layers over |z| <= half (half < 0: the end spheres touch the flat ends, half = L/2 - r).
+void place_layered_rings(StalkParticle& p, const LayeredRings& m, double r, double half) {
   p.shape.centres.clear();
   p.shape.radii.clear();
   p.tissue.clear();
   const double R = 0.5 * p.diameter;
-  const double half = std::max(0.0, 0.5 * p.length - r);
+  if (half < 0.0) half = std::max(0.0, 0.5 * p.length - r);
   for (int k = 0; k < m.layers; ++k) {
     const double z = m.layers == 1 ? 0.0 : -half + 2.0 * half * k / (m.layers - 1);
     if (m.axial) add(p, Vec3(0, 0, z), r, Tissue::inner);
@@ -92,17 +93,14 @@ void place_layered_rings(StalkParticle& p, const LayeredRings& m, double r) {
   }
 }
 
-void build_layered_rings(StalkParticle& p, const LayeredRings& m, double density, const std::string& where) {
-  if (m.layers < 1) fail(where, "layers", m.layers, "at least 1");
-  if (m.ring_spheres < 0) fail(where, "ring_spheres", m.ring_spheres, "0 or more");
-  if (!m.axial && m.ring_spheres == 0) fail(where, "ring_spheres", 0, "at least 1 when axial = false");
-  if (m.ring_spheres > 0 && !(m.ring_radius_fraction > 0.0 && m.ring_radius_fraction < 1.0))
-    fail(where, "ring_radius_fraction", m.ring_radius_fraction, "in (0, 1)");
+// The sphere radius whose union has the cylinder's volume, layers over |z| <= half (see
+// place_layered_rings); leaves the particle built with it.
+double solve_radius(StalkParticle& p, const LayeredRings& m, double half, double density, const std::string& where) {
   const double R = 0.5 * p.diameter, L = p.length;
   const double target = M_PI * R * R * L;
   // Coarse columns suffice for the root; the final properties use the default resolution.
   auto volume = [&](double r) {
-    place_layered_rings(p, m, r);
+    place_layered_rings(p, m, r, half);
     return clump::mass_properties(p.shape, density, 80).volume - target;
   };
   // Upper end: the ends stay inside the length (r <= L/2); lower end: a tenth of the radius.
@@ -115,11 +113,45 @@ void build_layered_rings(StalkParticle& p, const LayeredRings& m, double density
       << " m^3); use more layers or ring spheres";
     throw std::invalid_argument(s.str());
   }
-  for (int it = 0; it < 50 && hi - lo > 1e-9 * R; ++it) {
+  for (int it = 0; it < 50 && hi - lo > 1e-7 * R; ++it) {
     const double mid = 0.5 * (lo + hi);
     (volume(mid) < 0.0 ? lo : hi) = mid;
   }
-  place_layered_rings(p, m, 0.5 * (lo + hi));
+  const double r = 0.5 * (lo + hi);
+  place_layered_rings(p, m, r, half);
+  return r;
+}
+
+void build_layered_rings(StalkParticle& p, const LayeredRings& m, double density, const std::string& where) {
+  if (m.layers < 1) fail(where, "layers", m.layers, "at least 1");
+  if (m.ring_spheres < 0) fail(where, "ring_spheres", m.ring_spheres, "0 or more");
+  if (!m.axial && m.ring_spheres == 0) fail(where, "ring_spheres", 0, "at least 1 when axial = false");
+  if (m.ring_spheres > 0 && !(m.ring_radius_fraction > 0.0 && m.ring_radius_fraction < 1.0))
+    fail(where, "ring_radius_fraction", m.ring_radius_fraction, "in (0, 1)");
+  const double r = solve_radius(p, m, -1.0, density, where);
+  if (!m.match_transverse_inertia) return;
+  if (m.layers < 2) fail(where, "layers", m.layers, "at least 2 to match the transverse inertia");
+  const double R = 0.5 * p.diameter, L = p.length;
+  auto excess = [&](double half) {
+    solve_radius(p, m, half, density, where);
+    const auto mp = clump::mass_properties(p.shape, density, 80);
+    // The shape is symmetric about z, so x and y through the centre are transverse principal axes.
+    return 0.5 * (mp.inertia(0, 0) + mp.inertia(1, 1)) - mp.mass * (3.0 * R * R + L * L) / 12.0;
+  };
+  // From the ends touching the flat faces out to the end centres on the faces.
+  double lo = std::max(0.0, 0.5 * L - r), hi = 0.5 * L;
+  if (excess(lo) >= 0.0) return;  // already at or above the cylinder's: moving the ends out only adds
+  if (excess(hi) < 0.0) {
+    std::ostringstream s;
+    s << where << ": match_transverse_inertia: even with the end spheres centred on the flat ends the transverse "
+      << "moment stays below the cylinder's; use more layers";
+    throw std::invalid_argument(s.str());
+  }
+  for (int it = 0; it < 40 && hi - lo > 1e-6 * L; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (excess(mid) < 0.0 ? lo : hi) = mid;
+  }
+  solve_radius(p, m, 0.5 * (lo + hi), density, where);
 }
 
 }  // namespace

@@ -50,11 +50,18 @@ struct ShellAndCore {
 /// clump::mass_properties) so that the union's volume equals the cylinder's, pi R^2 L: the
 /// mass and volume are then right, and what is left is the inertia and outline error, which
 /// every build reports. `ring_spheres = 0` is a chain of overlapping spheres along the axis.
+///
+/// With `match_transverse_inertia` the span of the layers is a second unknown: the end layers
+/// move out from L/2 - r (their spheres then stick out of the flat ends) until the transverse
+/// principal moment of the union equals the solid cylinder's, m (3 R^2 + L^2) / 12, with r
+/// re-solved for the volume at each span. Inertia is bought with outline error; which matters
+/// more (e.g. for tumbling in a heap) is a modelling choice, so it is a parameter.
 struct LayeredRings {
   int layers;
   int ring_spheres;
   bool axial;
   double ring_radius_fraction;  ///< [1] of the cylinder radius (unused without ring spheres)
+  bool match_transverse_inertia = false;
 };
 
 struct Level {

@@ -23,8 +23,8 @@ StalkTemplate cotton_stalk() {
   t.diameter = 10e-3;
   t.density = 326.0;
   Level paper{"paper", "shell_and_core", {1e-3, 1.1e-3, 2e-3, 2e-3, 1.5e-3}, {}};
-  Level medium{"medium", "layered_rings", {}, {7, 6, true, 0.6}};
-  Level coarse{"coarse", "layered_rings", {}, {4, 0, true, 0.5}};
+  Level medium{"medium", "layered_rings", {}, {7, 6, true, 0.6, true}};
+  Level coarse{"coarse", "layered_rings", {}, {4, 0, true, 0.5, true}};
   t.levels = {paper, medium, coarse};
   return t;
 }
@@ -110,14 +110,40 @@ TEST_CASE("Volume, inertia and outline error change with the level as the resolu
   CHECK(std::abs(e[1].volume_relative) < 1e-3);
   CHECK(std::abs(e[2].volume_relative) < 1e-3);
   CHECK(std::abs(built("coarse").mass.volume - cylinder) / cylinder < 1e-3);
-  // What they give up: transverse inertia (mass drawn in from the flat ends) and outline.
-  CHECK(std::abs(e[0].transverse_inertia_relative) < std::abs(e[1].transverse_inertia_relative));
-  CHECK(std::abs(e[1].transverse_inertia_relative) < std::abs(e[2].transverse_inertia_relative));
+  // Their transverse moment is matched too (the end layers moved out); what is left is the
+  // axial moment and the outline, which grow as the resolution drops.
+  CHECK(std::abs(e[1].transverse_inertia_relative) < 1e-3);
+  CHECK(std::abs(e[2].transverse_inertia_relative) < 1e-3);
+  CHECK(std::abs(e[0].axial_inertia_relative) < 0.06);
+  CHECK(std::abs(e[1].axial_inertia_relative) < std::abs(e[2].axial_inertia_relative));
   CHECK(e[0].outline_rms < e[1].outline_rms);
   CHECK(e[1].outline_rms < e[2].outline_rms);
   CHECK(e[0].outline_protrusion_max < e[1].outline_protrusion_max);
   CHECK(e[1].outline_protrusion_max < e[2].outline_protrusion_max);
-  CHECK(std::abs(e[2].transverse_inertia_relative) < 0.3);
+}
+
+TEST_CASE("Matching the transverse inertia moves the end layers out at the cost of protruding ends", "[physics]") {
+  const auto t = cotton_stalk();
+  for (const char* name : {"medium", "coarse"}) {
+    Level volume_only = t.level(name);
+    volume_only.layered_rings.match_transverse_inertia = false;
+    const auto plain = build_stalk(t, volume_only);
+    const auto& matched = built(name);
+    const auto a = shape_error(plain), b = shape_error(matched);
+    INFO(name << ": transverse " << a.transverse_inertia_relative << " -> " << b.transverse_inertia_relative
+              << ", axial " << a.axial_inertia_relative << " -> " << b.axial_inertia_relative << ", protrusion "
+              << a.outline_protrusion_max << " -> " << b.outline_protrusion_max << " m");
+    CHECK(std::abs(a.volume_relative) < 1e-3);
+    CHECK(std::abs(b.volume_relative) < 1e-3);
+    // Volume alone draws mass in from the flat ends (end spheres touch them, rounded).
+    CHECK(a.transverse_inertia_relative < -0.05);
+    CHECK(std::abs(b.transverse_inertia_relative) < 1e-3);
+    CHECK(std::abs(b.axial_inertia_relative) < std::abs(a.axial_inertia_relative));
+    const double plain_end = plain.shape.centres.back().z() + plain.shape.radii.back();
+    const double matched_end = matched.shape.centres.back().z() + matched.shape.radii.back();
+    CHECK(plain_end == Approx(10e-3).epsilon(1e-9));
+    CHECK(matched_end > 10e-3);
+  }
 }
 
 TEST_CASE("One size factor scales the whole particle exactly: same counts, volume by f^3, inertia by f^5",
@@ -129,7 +155,8 @@ TEST_CASE("One size factor scales the whole particle exactly: same counts, volum
     const auto p = build_stalk(t, t.level(name), f, f);
     REQUIRE(p.shape.radii.size() == basic.shape.radii.size());
     for (std::size_t i = 0; i < p.shape.radii.size(); ++i)
-      CHECK((p.shape.centres[i] - f * basic.shape.centres[i]).norm() < 1e-9 * f * 20e-3);
+      // Exact for the paper level; the solved levels agree to the solvers' tolerance (1e-6 of L).
+      CHECK((p.shape.centres[i] - f * basic.shape.centres[i]).norm() < 2e-6 * f * 20e-3);
     CHECK(p.mass.volume / basic.mass.volume == Approx(f * f * f).epsilon(1e-3));
     for (int k = 0; k < 3; ++k)
       CHECK(p.mass.principal_moments[k] / basic.mass.principal_moments[k] == Approx(std::pow(f, 5)).epsilon(2e-3));

@@ -17,8 +17,8 @@ StalkTemplate stalk_levels() {
   t.length = 20e-3;
   t.diameter = 10e-3;
   t.density = 326.0;
-  t.levels = {Level{"medium", "layered_rings", {}, {7, 6, true, 0.6}},
-              Level{"coarse", "layered_rings", {}, {4, 0, true, 0.5}}};
+  t.levels = {Level{"medium", "layered_rings", {}, {7, 6, true, 0.6, true}},
+              Level{"coarse", "layered_rings", {}, {4, 0, true, 0.5, true}}};
   return t;
 }
 
