@@ -94,6 +94,8 @@ struct StalkTemplate {
   const Level& level(const std::string& name) const;  ///< throws std::invalid_argument
 };
 
+/// Which tissue a sphere models. The layered levels do not separate the tissues (one material,
+/// as the paper uses for the whole stalk): all their spheres are `inner`.
 enum class Tissue : int { epidermis = 0, inner = 1 };
 
 /// One built particle: the spheres (centres in the cylinder frame, centred on the cylinder,
