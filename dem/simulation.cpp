@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include "dem/bytes.hpp"
@@ -289,12 +290,17 @@ void Simulation::compute_forces() {
         const std::uint32_t w = wall_candidates_[k];
         const walls::Wall& wall = walls_[w];
         contact::ContactHistory& h = wall_history_[w][i];
-        bool touching = false;
+        // One contact per wall: for a mesh the deepest triangle, so a sphere over a shared edge is
+        // not pushed twice and the wall's one history is advanced once per step.
+        std::optional<walls::WallContact> deepest;
         const int elements = walls::element_count(wall);
         for (int e = 0; e < elements; ++e) {
           const auto c = walls::closest_contact(wall, e, s.position[i], ri);
-          if (!c) continue;
-          touching = true;
+          if (c && (!deepest || c->overlap > deepest->overlap)) deepest = c;
+        }
+        const bool touching = deepest.has_value();
+        if (touching) {
+          const auto& c = deepest;
           const double arm = ri - c->overlap;
           const Vec3 relative_velocity =
               s.velocity[i] - arm * s.angular_velocity[i].cross(c->normal) - wall.velocity_at(c->point, t_now);

@@ -35,7 +35,9 @@ struct Cylinder {
   bool particles_inside = true;
 };
 
-/// Triangles sharing vertices; two-sided.
+/// Triangles sharing vertices; two-sided. A sphere touches a mesh at one point, its deepest
+/// triangle, so a sphere over a shared edge is not pushed twice; a concave corner inside one mesh
+/// therefore gives one contact: build such apparatus from several meshes (one per face).
 struct TriangleMesh {
   std::vector<Vec3> vertices;
   std::vector<std::array<int, 3>> triangles;

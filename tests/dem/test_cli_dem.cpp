@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <sstream>
+#include <vector>
 #include <string>
 
 namespace {
@@ -108,4 +110,46 @@ TEST_CASE("dem bench prints the JSON keys of the benchmark", "[cli]") {
   CHECK(std::regex_search(r.output, std::regex("\"settle\": \\{[^}]*\"particle_steps_per_s\": [0-9.e+]+")));
   CHECK(std::regex_search(r.output, std::regex("\"bed\": \\{[^}]*\"particle_steps_per_s\": [0-9.e+]+")));
   CHECK_THAT(r.output, Catch::Contains("\"peak_rss_bytes\""));
+}
+
+TEST_CASE("dem run reads an STL floor (ASCII and binary) and the spheres come to rest on it", "[cli]") {
+  // A 0.2 m square of two triangles at z = 0, in mm as CAD files are, scaled by 1e-3.
+  const std::string ascii =
+      "solid floor\n"
+      "facet normal 0 0 1\n outer loop\n  vertex -100 -100 0\n  vertex 100 -100 0\n  vertex 100 100 0\n endloop\nendfacet\n"
+      "facet normal 0 0 1\n outer loop\n  vertex -100 -100 0\n  vertex 100 100 0\n  vertex -100 100 0\n endloop\nendfacet\n"
+      "endsolid floor\n";
+  std::string binary(80, ' ');
+  const std::uint32_t count = 2;
+  binary.append(reinterpret_cast<const char*>(&count), 4);
+  const float triangles[2][12] = {{0, 0, 1, -100, -100, 0, 100, -100, 0, 100, 100, 0},
+                                  {0, 0, 1, -100, -100, 0, 100, 100, 0, -100, 100, 0}};
+  for (const auto& t : triangles) {
+    binary.append(reinterpret_cast<const char*>(t), sizeof t);
+    binary.append(2, '\0');
+  }
+  for (const auto& [name, contents] : {std::pair{std::string("floor_ascii.stl"), ascii},
+                                       std::pair{std::string("floor_binary.stl"), binary}}) {
+    const auto stl = write_case(name, contents);
+    auto text = example();
+    text = replaced(text, "type = \"plane\"", "type = \"mesh\"\nfile = \"" + stl + "\"\nscale = 1e-3");
+    text = replaced(text, "point = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\n", "");
+    text = replaced(text, "duration = 0.3 ", "duration = 1.0 ");  // falls 0.16 s, bounces (e = 0.56) ~0.4 s
+    text = replaced(text, "count = 500", "count = 5");
+    const auto out = std::filesystem::temp_directory_path() / "calbench_dem_cli" / (name + "-out");
+    const auto r = run("dem run " + write_case(name + ".toml", text) + " --quiet --out " + out.string());
+    INFO(r.output);
+    REQUIRE(r.status == 0);
+    std::ifstream probes(out / "probes.csv");
+    std::string line, last;
+    while (std::getline(probes, line)) last = line;
+    // columns: time, spheres, kinetic_energy, ..., wall0_fz is the 9th
+    std::vector<double> values;
+    std::stringstream row(last);
+    for (std::string cell; std::getline(row, cell, ',');) values.push_back(std::stod(cell));
+    REQUIRE(values.size() > 8);
+    CHECK(values[1] == 5);
+    CHECK(values[2] < 1e-6);      // at rest
+    CHECK(values[8] < 0.0);       // the mesh floor is pushed down: it carries the spheres
+  }
 }
