@@ -7,6 +7,9 @@
 # REPEAT (default 2) runs of each code alternate and the best of each is kept: on a shared
 # machine the slowest runs measure the neighbours, not the code.
 set -euo pipefail
+# On a machine shared with other jobs, spinning OpenMP threads wait for descheduled partners at
+# every barrier; sleeping waiters measured 5-9x faster with 2 threads here.
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 exe=${1:?path of the calbench program}
 steps=${2:-2000}
 shift 2 || true
