@@ -4,7 +4,7 @@
 #   bench/dem_bench/compare.sh CALBENCH_EXE [STEPS] [N...]      e.g. compare.sh build/release/bench/calbench 2000 5000 50000
 # Each row: calbench first (it decides when the bed is at rest), then LIGGGHTS with the same
 # time step, insertion height and number of settling steps. Threads: 1 and 2 (LIGGGHTS: mpirun -np 2).
-# REPEAT (default 2) runs of each code alternate and the best of each is kept: on a shared
+# THREADS (default "1 2") picks the rows; REPEAT (default 2) runs of each code alternate and the best of each is kept: on a shared
 # machine the slowest runs measure the neighbours, not the code.
 set -euo pipefail
 # On a machine shared with other jobs, spinning OpenMP threads wait for descheduled partners at
@@ -25,7 +25,7 @@ loop_time() {  # the n-th "Loop time of T on P procs for S steps" after a CALBEN
 printf '%-7s %-3s | %-10s %-10s | %-10s %-10s | %-6s %-6s | %s\n' N thr "calbench" "LIGGGHTS" "calbench" "LIGGGHTS" ratio ratio "calbench peak RSS beyond the program"
 printf '%-7s %-3s | %-21s | %-21s | %-13s |\n' "" "" "settle [M p-steps/s]" "bed [M p-steps/s]" "settle  bed"
 for n in "${sizes[@]}"; do
-  for threads in 1 2; do
+  for threads in ${THREADS:-1 2}; do
     s_ours=0; b_ours=0; s_lig=0; b_lig=0
     for repeat in $(seq "${REPEAT:-2}"); do
       json=$("$exe" dem bench --n "$n" --threads "$threads" --steps "$steps" --json)
