@@ -3,6 +3,8 @@
 #include <sys/wait.h>
 
 #include <catch2/catch.hpp>
+
+#include "tests/support/run_command.hpp"
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -15,18 +17,12 @@ namespace {
 
 struct Result {
   int status;
-  std::string output;
+  std::string output;  ///< stdout and stderr together
 };
 
 Result run(const std::string& arguments) {
-  const std::string command = std::string(CALBENCH_EXE) + " " + arguments + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  REQUIRE(pipe);
-  std::string output;
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe)) output += buffer;
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+  const auto r = calbench::test::run_calbench(arguments, {{}, true});
+  return {r.status, r.out};
 }
 
 std::string example() {
