@@ -24,12 +24,12 @@ struct Options {
   std::uint64_t seed = 1;
 };
 
-// What the paper does that calbench cannot do yet, with the issue that builds it.
+// What the paper does that calbench cannot do yet.
 const char* const missing_stages[] = {
-    "DEM core (Hertz-Mindlin, rolling friction, clumps, walls): in progress",
-    "the stalk particle model (494 + 108 non-equal spheres, clump and bonded forms)",
-    "the five single-particle virtual tests (density, compression, restitution, incline, rolling)",
-    "the virtual repose test and the imaging pipeline",
+    "the five single-particle virtual tests (density, compression, restitution, incline, rolling); the DEM "
+    "core (`calbench dem`) and the rigid stalk clump (`calbench particle`) they run on exist",
+    "the bonded-sphere stalk for the compression test",
+    "the virtual repose test (the imaging pipeline it measures with exists: `calbench image`)",
     "the repose CCD campaign on calbench's own simulations, verification runs and the report",
 };
 
