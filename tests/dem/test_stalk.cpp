@@ -8,29 +8,15 @@
 
 #include "dem/particle/stalk.hpp"
 #include "tests/dem/helpers.hpp"
+#include "tests/dem/stalk_recipe.hpp"
 
 using namespace calbench::dem;
 using namespace calbench::dem::particle;
 
 namespace {
 
-// The recipe of data/particles/cotton_stalk.toml, written out here so the dem tests need no
-// file format (tests/bench/test_particle_template.cpp checks the file gives the same).
-StalkTemplate cotton_stalk() {
-  StalkTemplate t;
-  t.name = "cotton_stalk";
-  t.length = 20e-3;
-  t.diameter = 10e-3;
-  t.density = 326.0;
-  Level paper{"paper", "shell_and_core", {1e-3, 1.1e-3, 2e-3, 2e-3, 1.5e-3}, {}};
-  Level medium{"medium", "layered_rings", {}, {7, 6, true, 0.6, true}};
-  Level coarse{"coarse", "layered_rings", {}, {4, 0, true, 0.5, true}};
-  t.levels = {paper, medium, coarse};
-  return t;
-}
-
 const StalkParticle& built(const std::string& level) {
-  static const auto t = cotton_stalk();
+  static const auto t = test::cotton_stalk();
   static const StalkParticle paper = build_stalk(t, t.level("paper"));
   static const StalkParticle medium = build_stalk(t, t.level("medium"));
   static const StalkParticle coarse = build_stalk(t, t.level("coarse"));
@@ -78,7 +64,7 @@ TEST_CASE("The paper level's epidermis is a closed shell, and removing one spher
 }
 
 TEST_CASE("A shell spacing that could leave gaps is refused with the level, key and value", "[unit]") {
-  auto t = cotton_stalk();
+  auto t = test::cotton_stalk();
   t.levels[0].shell_and_core.epidermis_spacing = 1.5e-3;
   CHECK_THROWS_WITH(build_stalk(t, t.level("paper")), Catch::Contains("level 'paper'") &&
                                                           Catch::Contains("epidermis_spacing") &&
@@ -123,7 +109,7 @@ TEST_CASE("Volume, inertia and outline error change with the level as the resolu
 }
 
 TEST_CASE("Matching the transverse inertia moves the end layers out at the cost of protruding ends", "[physics]") {
-  const auto t = cotton_stalk();
+  const auto t = test::cotton_stalk();
   for (const char* name : {"medium", "coarse"}) {
     Level volume_only = t.level(name);
     volume_only.layered_rings.match_transverse_inertia = false;
@@ -148,7 +134,7 @@ TEST_CASE("Matching the transverse inertia moves the end layers out at the cost 
 
 TEST_CASE("One size factor scales the whole particle exactly: same counts, volume by f^3, inertia by f^5",
           "[unit]") {
-  const auto t = cotton_stalk();
+  const auto t = test::cotton_stalk();
   for (const char* name : {"paper", "coarse"}) {
     const double f = 0.7;
     const auto& basic = built(name);
@@ -164,7 +150,7 @@ TEST_CASE("One size factor scales the whole particle exactly: same counts, volum
 }
 
 TEST_CASE("Independent factors change diameter and length separately and keep the volume match", "[unit]") {
-  const auto t = cotton_stalk();
+  const auto t = test::cotton_stalk();
   const auto p = build_stalk(t, t.level("medium"), 0.6, 0.9);
   CHECK(p.diameter == Approx(6e-3));
   CHECK(p.length == Approx(18e-3));

@@ -5,27 +5,13 @@
 
 #include "dem/particle/stalk.hpp"
 #include "tests/dem/helpers.hpp"
+#include "tests/dem/stalk_recipe.hpp"
 
 using namespace calbench::dem;
 using namespace calbench::dem::particle;
 
-namespace {
-
-StalkTemplate stalk_levels() {
-  StalkTemplate t;
-  t.name = "cotton_stalk";
-  t.length = 20e-3;
-  t.diameter = 10e-3;
-  t.density = 326.0;
-  t.levels = {Level{"medium", "layered_rings", {}, {7, 6, true, 0.6, true}},
-              Level{"coarse", "layered_rings", {}, {4, 0, true, 0.5, true}}};
-  return t;
-}
-
-}  // namespace
-
 TEST_CASE("A stalk clump dropped tilted onto a plane comes to rest lying on its side", "[physics]") {
-  const auto t = stalk_levels();
+  const auto t = test::cotton_stalk();
   for (const char* level : {"coarse", "medium"}) {
     const auto p = build_stalk(t, t.level(level));
     material::PairParameters pair;
@@ -86,7 +72,7 @@ TEST_CASE("The paper level stands on its flat end below the tipping angle atan(D
           "[physics]") {
   // A flat-ended cylinder on its rim tips over beyond atan(R / (L/2)) = atan(10/20) = 26.6 deg.
   // The paper level's end discs reproduce that; the coarse level's rounded chain has no base.
-  auto t = stalk_levels();
+  auto t = test::cotton_stalk();
   t.levels.push_back(Level{"paper", "shell_and_core", {1e-3, 1.1e-3, 2e-3, 2e-3, 1.5e-3}, {}});
   const auto paper = build_stalk(t, t.level("paper"));
   const double below = height_after_release(paper, 22.0, 0.4), beyond = height_after_release(paper, 31.0, 0.4);
