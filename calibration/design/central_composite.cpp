@@ -1,5 +1,7 @@
 #include "calibration/design/central_composite.hpp"
 
+#include "calibration/table/data_table.hpp"
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -14,14 +16,8 @@ AlphaRule AlphaRule::parse(const std::string& text) {
   if (text == "spherical") return {Kind::spherical, 0};
   if (text == "orthogonal") return {Kind::orthogonal, 0};
   if (text == "practical") return {Kind::practical, 0};
-  std::size_t used = 0;
   double v = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !std::isfinite(v) || v <= 0)
+  if (!parse_number(text, v) || v <= 0)
     throw std::invalid_argument("alpha '" + text +
                                 "': expected rotatable, face, spherical, orthogonal, practical or a positive number");
   return {Kind::value, v};

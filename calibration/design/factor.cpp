@@ -1,5 +1,7 @@
 #include "calibration/design/factor.hpp"
 
+#include "calibration/table/data_table.hpp"
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -8,14 +10,8 @@ namespace calbench::calibration {
 
 namespace {
 double parse_number(const std::string& text, const std::string& item) {
-  std::size_t used = 0;
   double v = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !std::isfinite(v))
+  if (!calbench::calibration::parse_number(text, v))
     throw std::invalid_argument("factor '" + item + "': '" + text + "' is not a number");
   return v;
 }
