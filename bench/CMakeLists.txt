@@ -6,10 +6,12 @@ calbench_add_library(calbench_bench ${CMAKE_CURRENT_SOURCE_DIR}
   EXCLUDE "/cli/"
   LINK calbench_dem calbench_imaging calbench_calibration calbench_data
        PkgConfig::tomlplusplus nlohmann_json::nlohmann_json)
+target_include_directories(calbench_bench PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
 file(GLOB_RECURSE cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(calbench ${cli_sources})
-target_link_libraries(calbench PRIVATE calbench_bench CLI11::CLI11
+# The lab tests register themselves from the library (bench/lab/): link all of it.
+target_link_libraries(calbench PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,calbench_bench>" CLI11::CLI11
                       nlohmann_json::nlohmann_json PkgConfig::tomlplusplus)
 target_include_directories(calbench PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 calbench_warnings(calbench)

@@ -11,6 +11,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "bench/io/files.hpp"
+
 namespace calbench::cli {
 
 using Registrar = void (*)(CLI::App& root);
@@ -32,11 +34,8 @@ struct InputError : std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
-/// Writes `contents` to `path` through a temporary file in the same folder and a rename, so a
-/// reader never sees a half-written file and a failed write leaves the old file intact.
-void write_file_atomically(const std::filesystem::path& path, const std::string& contents);
-
-/// The whole file as a string; throws InputError naming the file if it cannot be read.
-std::string read_file(const std::filesystem::path& path);
+// Files are written atomically (bench/io/files.hpp); read errors name the file.
+using io::read_file;
+using io::write_file_atomically;
 
 }  // namespace calbench::cli

@@ -54,6 +54,11 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
   }
   return prev[b.size()];
 }
+std::string toml_quoted(const std::string& text) {
+  std::ostringstream os;
+  os << toml::value<std::string>(text);
+  return os.str();
+}
 }  // namespace
 
 std::optional<std::string> did_you_mean(const std::string& word, const std::vector<std::string>& candidates) {
@@ -91,6 +96,66 @@ Document Document::parse_file(const std::string& path) {
 }
 
 Table Document::root() const { return Table(impl, &impl->root, ""); }
+
+namespace {
+// Moves (not copies) the nodes over: a toml++ copy forgets where the node was read.
+void merge_into(toml::table& into, toml::table& over) {
+  for (auto&& [key, value] : over) {
+    auto* mine = into.get(key);
+    if (mine && mine->is_table() && value.is_table())
+      merge_into(*mine->as_table(), *value.as_table());
+    else
+      into.insert_or_assign(key, std::move(value));
+  }
+}
+}  // namespace
+
+void Document::overlay(const Document& over) { merge_into(impl->root, over.impl->root); }
+
+void Document::take_section(const std::string& key, bool apply) {
+  auto* node = impl->root.get(key);
+  if (!node) return;
+  if (!node->is_table())
+    throw std::invalid_argument(impl->source + ":" + std::to_string(node->source().begin.line) + ": '" + key +
+                                "' must be a table of overrides");
+  toml::table section = std::move(*node->as_table());
+  impl->root.erase(key);
+  if (apply) merge_into(impl->root, section);
+}
+
+void Document::set(const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  const std::string source = "--set '" + assignment + "'";
+  if (eq == std::string::npos || eq == 0)
+    throw std::invalid_argument(source + ": expected key=value, e.g. --set contact.restitution=0.45");
+  const std::string key = assignment.substr(0, eq), value = assignment.substr(eq + 1);
+  std::vector<std::string> parts;
+  for (std::size_t start = 0;;) {
+    const auto dot = key.find('.', start);
+    parts.push_back(key.substr(start, dot - start));
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  for (const auto& part : parts)
+    if (part.empty() || part.find_first_of(" \t\"'") != std::string::npos)
+      throw std::invalid_argument(source + ": key '" + key + "' is not a dotted name like a.b.c");
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + value, source);
+  } catch (const toml::parse_error&) {
+    parsed = toml::parse("v = " + toml_quoted(value), source);  // a bare word: a string
+  }
+  toml::table* table = &impl->root;
+  for (std::size_t k = 0; k + 1 < parts.size(); ++k) {
+    auto* next = table->get(parts[k]);
+    if (!next) next = &table->insert_or_assign(parts[k], toml::table{}).first->second;
+    if (!next->is_table())
+      throw std::invalid_argument(source + ": '" + parts[k] + "' is a value, not a table, so it has no key '" +
+                                  parts[k + 1] + "'");
+    table = next->as_table();
+  }
+  table->insert_or_assign(parts.back(), std::move(*parsed.get("v")));
+}
 const std::string& Document::source() const { return impl->source; }
 
 Table::Table(std::shared_ptr<Document::Impl> doc, const void* table, std::string path)
@@ -109,7 +174,8 @@ std::string Table::where(const std::string& key) const {
   const toml::node* n = key.empty() ? static_cast<const toml::node*>(&as_table(table_)) : as_table(table_).get(key);
   if (!n) n = &as_table(table_);  // a missing key: point at the table it belongs in
   const auto line = n ? n->source().begin.line : 0u;
-  std::string out = doc_->source;
+  // A value layered in from another file (overlay, --set) names its own source.
+  std::string out = n && n->source().path ? *n->source().path : doc_->source;
   if (line) {
     out += ':';
     out += std::to_string(line);

@@ -22,6 +22,18 @@ class Document {
   Table root() const;
   const std::string& source() const;
 
+  /// Layers `over` on top of this document: its values replace ours key by key, its tables merge
+  /// into ours recursively. Errors about a replaced key then name the file and line it came from.
+  /// `over`'s values are moved out: do not read it afterwards.
+  void overlay(const Document& over);
+  /// Sets one dotted key from a command-line `key=value` (`--set contact.restitution=0.45`): the
+  /// value is read as TOML (number, boolean, array, quoted string), or else taken as a bare string.
+  /// Missing tables on the path are created; unknown keys are caught later by finish_all().
+  void set(const std::string& assignment);
+  /// Removes the top-level table `key` (e.g. a config's [quick] section) and, when `apply`, first
+  /// layers its contents over the root, so one file can say what a lower fidelity changes.
+  void take_section(const std::string& key, bool apply);
+
   struct Impl;
   std::shared_ptr<Impl> impl;
 };

@@ -33,3 +33,37 @@ TEST_CASE("a choice outside its list is rejected with the list and a hint", "[un
   CHECK_THROWS_WITH(doc.root().choice("normal", {"hertz", "none"}, "hertz"),
                     Catch::Contains("hertz, none") && Catch::Contains("did you mean 'hertz'"));
 }
+
+TEST_CASE("A user file and --set values layer over a default config, and errors name where a value came from", "[unit]") {
+  auto doc = calbench::config::Document::parse("repeats = 20\n[contact]\nrestitution = 0.56\nfriction = 0.62\n"
+                                                "[quick]\nrepeats = 3\n",
+                                                "default.toml");
+  auto user = calbench::config::Document::parse("\n\n[contact]\nrestitution = 'high'\n", "user.toml");
+  doc.overlay(user);
+  doc.take_section("quick", true);
+  doc.set("contact.friction=0.5");
+  doc.set("label=bare words");
+  const auto root = doc.root();
+  CHECK(root.integer("repeats") == 3);
+  CHECK(root.table("contact").number("friction") == 0.5);
+  CHECK(root.string("label") == "bare words");
+  CHECK_FALSE(root.contains("quick"));
+  try {
+    root.table("contact").number("restitution");
+    FAIL("a string where a number belongs must be an error");
+  } catch (const std::invalid_argument& e) {
+    CHECK_THAT(e.what(), Catch::Contains("user.toml:4") && Catch::Contains("contact.restitution"));
+  }
+  CHECK_THROWS_WITH(doc.set("repeats.count=2"), Catch::Contains("'repeats' is a value, not a table"));
+  CHECK_THROWS_WITH(doc.set("no_equals_sign"), Catch::Contains("expected key=value"));
+  doc.set("typo_key=1");
+  root.table("contact");
+  CHECK_THROWS_WITH(root.finish(), Catch::Contains("typo_key"));
+}
+
+TEST_CASE("Without --quick a config's quick section changes nothing", "[unit]") {
+  auto doc = calbench::config::Document::parse("repeats = 20\n[quick]\nrepeats = 3\n", "default.toml");
+  doc.take_section("quick", false);
+  CHECK(doc.root().integer("repeats") == 20);
+  CHECK_FALSE(doc.root().contains("quick"));
+}
