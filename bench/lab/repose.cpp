@@ -1,0 +1,531 @@
+#include "bench/lab/repose.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <random>
+#include <stdexcept>
+
+#include "bench/paper/paper_data.hpp"
+#include "bench/particle/stalk_template.hpp"
+#include "dem/contact/contact_law.hpp"
+#include "dem/integrate/time_step.hpp"
+#include "dem/particles/insertion.hpp"
+#include "dem/simulation.hpp"
+
+namespace calbench::lab::repose {
+namespace {
+
+using dem::Quaternion;
+using dem::Vec3;
+
+int integer_in(const config::Table& t, const std::string& key, long long low, long long high) {
+  const long long v = t.integer(key);
+  if (v < low || v > high)
+    throw std::invalid_argument(t.where(key) + ": key '" + (t.path().empty() ? key : t.path() + "." + key) +
+                                "': expected an integer in [" + std::to_string(low) + ", " + std::to_string(high) +
+                                "], got " + std::to_string(v));
+  return static_cast<int>(v);
+}
+
+dem::material::PairParameters read_pair(const config::Table& t) {
+  dem::material::PairParameters p;
+  p.restitution = t.number_in("restitution", 1e-4, 1.0);
+  p.sliding_friction = t.number_in("static_friction", 0.0, 10.0);
+  p.rolling_friction = t.number_in("rolling_friction", 0.0, 1.0);
+  return p;
+}
+
+/// A stalk of one size: shape and mass properties, and how far it reaches from its centre of mass.
+struct StalkBody {
+  dem::clump::ClumpShape shape;
+  dem::clump::MassProperties mass;
+  double bounding_radius;  ///< [m] from the centre of mass
+  double half_length;      ///< [m] along the stalk axis (shape z), from the centre of mass
+  double half_width;       ///< [m] across it
+};
+
+StalkBody describe(const dem::clump::ClumpShape& shape, const dem::clump::MassProperties& mass) {
+  StalkBody b{shape, mass, 0.0, 0.0, 0.0};
+  for (std::size_t k = 0; k < shape.radii.size(); ++k) {
+    const Vec3 d = shape.centres[k] - mass.centre;
+    b.bounding_radius = std::max(b.bounding_radius, d.norm() + shape.radii[k]);
+    b.half_length = std::max(b.half_length, std::abs(d.z()) + shape.radii[k]);
+    b.half_width = std::max(b.half_width, std::hypot(d.x(), d.y()) + shape.radii[k]);
+  }
+  return b;
+}
+
+/// Builds stalks of a level: once at full size, then scaled exactly (a uniform factor keeps the
+/// sphere counts, build_stalk's own guarantee: lengths x s, volume and mass x s^3, inertia x s^5);
+/// with independent diameter and length factors each stalk is built anew.
+class StalkFactory {
+ public:
+  StalkFactory(const dem::particle::StalkTemplate& t, const std::string& level_name)
+      : template_(t), level_(t.level(level_name)) {
+    const auto p = dem::particle::build_stalk(template_, level_, 1.0, 1.0);
+    unit_ = describe(p.shape, p.mass);
+  }
+  const StalkBody& unit() const { return unit_; }
+  StalkBody make(double diameter_factor, double length_factor) const {
+    if (diameter_factor != length_factor) {
+      const auto p = dem::particle::build_stalk(template_, level_, diameter_factor, length_factor);
+      return describe(p.shape, p.mass);
+    }
+    const double s = diameter_factor;
+    StalkBody b = unit_;
+    for (auto& c : b.shape.centres) c *= s;
+    for (auto& r : b.shape.radii) r *= s;
+    b.mass.volume *= s * s * s;
+    b.mass.mass *= s * s * s;
+    b.mass.centre *= s;
+    b.mass.inertia *= std::pow(s, 5);
+    b.mass.principal_moments *= std::pow(s, 5);
+    b.bounding_radius *= s;
+    b.half_length *= s;
+    b.half_width *= s;
+    return b;
+  }
+
+ private:
+  const dem::particle::StalkTemplate& template_;
+  const dem::particle::Level& level_;
+  StalkBody unit_;
+};
+
+/// A lying stalk's footprint on the plate: a rectangle (centre, unit axis, half sizes).
+struct Footprint {
+  double x, y, ux, uy, a, b;
+};
+
+bool footprints_overlap(const Footprint& p, const Footprint& q) {
+  const double dx = q.x - p.x, dy = q.y - p.y;
+  if (dx * dx + dy * dy > std::pow(std::hypot(p.a, p.b) + std::hypot(q.a, q.b), 2)) return false;
+  // Separating axes: the two rectangles' own axes.
+  const std::array<std::array<double, 2>, 4> axes{{{p.ux, p.uy}, {-p.uy, p.ux}, {q.ux, q.uy}, {-q.uy, q.ux}}};
+  for (const auto& n : axes) {
+    auto reach = [&](const Footprint& f) {
+      return f.a * std::abs(f.ux * n[0] + f.uy * n[1]) + f.b * std::abs(-f.uy * n[0] + f.ux * n[1]);
+    };
+    if (std::abs(dx * n[0] + dy * n[1]) > reach(p) + reach(q)) return false;
+  }
+  return true;
+}
+
+dem::walls::Wall cylinder_tube(const Setup& s, int steel) {
+  // Facets tangent to the circle at their middles, so the inner surface is never inside the radius.
+  dem::walls::TriangleMesh mesh;
+  const int n = s.cylinder_facets;
+  const double r = 0.5 * s.cylinder_diameter / std::cos(M_PI / n);
+  for (int level = 0; level < 2; ++level)
+    for (int k = 0; k < n; ++k) {
+      const double a = 2.0 * M_PI * k / n;
+      mesh.vertices.emplace_back(r * std::cos(a), r * std::sin(a), level * s.cylinder_height);
+    }
+  for (int k = 0; k < n; ++k) {
+    const int k1 = (k + 1) % n;
+    mesh.triangles.push_back({k, k1, n + k});
+    mesh.triangles.push_back({k1, n + k1, n + k});
+  }
+  dem::walls::Wall wall;
+  wall.shape = mesh;
+  wall.material = steel;
+  wall.motion.velocity = Vec3(0, 0, s.lift_speed);
+  wall.motion.start_time = dem::walls::infinite;  // set when settling ends
+  return wall;
+}
+
+}  // namespace
+
+Setup read_setup(const config::Table& c) {
+  Setup s;
+  s.repeats = integer_in(c, "repeats", 1, 1000);
+
+  const auto contact = c.table("contact");
+  std::vector<std::string> rolling;
+  for (const auto& m : dem::contact::models_of("rolling")) rolling.push_back(m.name);
+  s.rolling_model = contact.choice("rolling", rolling, "cdt");
+  s.stalk_stalk = read_pair(contact.table("stalk_stalk"));
+  s.stalk_steel = read_pair(contact.table("stalk_steel"));
+
+  const auto particles = c.table("particles");
+  s.stalk_template = particle::load_stalk_template(particles.string("template"));
+  std::vector<std::string> levels;
+  for (const auto& l : s.stalk_template.levels) levels.push_back(l.name);
+  s.level = particles.choice("level", levels, "coarse");
+  s.count = integer_in(particles, "count", 1, 200000);
+  const double youngs = particles.number_in("youngs_modulus", 1e4, 1e12);
+
+  const auto paper = paper::load_paper_data();
+  const auto& t1 = paper.table1;
+  s.table1_stalk_youngs_modulus = t1.stalk_youngs_modulus;
+  s.stalk = {"stalk", t1.stalk_density, youngs, t1.stalk_poisson_ratio};
+  s.steel = {"steel", t1.steel_density, t1.steel_youngs_modulus, t1.steel_poisson_ratio};
+
+  const auto a = c.table("apparatus");
+  s.cylinder_diameter = a.number_in("cylinder_diameter", 0.01, 2.0);
+  s.cylinder_height = a.number_in("cylinder_height", 0.01, 5.0);
+  s.cylinder_facets = integer_in(a, "cylinder_facets", 8, 4096);
+  s.lift_speed = a.number_in("lift_speed", 1e-4, 10.0);
+  s.chassis = a.choice("chassis", {"paved", "none"}, "paved");
+  s.chassis_diameter = a.number_in("chassis_diameter", s.cylinder_diameter, 20.0);
+  s.chassis_attempts = integer_in(a, "chassis_attempts", 0, 100000000);
+
+  const auto p = c.table("procedure");
+  s.time_step_fraction = p.number_in("time_step_fraction", 1e-3, 1.0);
+  s.settle_time = p.number_in("settle_time", 0.0, 1000.0);
+  s.total_time = p.number_in("total_time", 0.0, 1000.0);
+  s.insertion_interval = p.number_in("insertion_interval", 1e-4, 100.0);
+  s.insertion_depth = p.number_in("insertion_depth", 1e-3, s.cylinder_height);
+  s.rest_speed = p.number_in("rest_speed", 0.0, 10.0);
+  s.rest_ends_phases = p.boolean("rest_ends_phases", true);
+  s.sample_interval = p.number_in("sample_interval", 1e-5, 10.0);
+  if (s.total_time < s.settle_time)
+    throw std::invalid_argument(p.where("total_time") + ": key 'procedure.total_time': expected at least "
+                                "procedure.settle_time (" + std::to_string(s.settle_time) + " s), got " +
+                                std::to_string(s.total_time));
+
+  const auto v = c.table("views");
+  s.views = v.strings("directions");
+  for (const auto& d : s.views)
+    if (d != "+X" && d != "-X" && d != "+Y" && d != "-Y")
+      throw std::invalid_argument(v.where("directions") + ": key 'views.directions': expected \"+X\", \"-X\", "
+                                  "\"+Y\" or \"-Y\", got \"" + d + "\"");
+  if (s.views.empty())
+    throw std::invalid_argument(v.where("directions") + ": key 'views.directions': expected at least one view");
+  s.field_width = v.number_in("field_width", 0.01, 20.0);
+  s.width_px = integer_in(v, "width_px", 64, 20000);
+  s.height_px = integer_in(v, "height_px", 32, 20000);
+  s.supersampling = integer_in(v, "supersampling", 1, 8);
+  s.save_stages = v.string("save_stages", "");
+  if (!s.save_stages.empty() && std::find(s.views.begin(), s.views.end(), s.save_stages) == s.views.end())
+    throw std::invalid_argument(v.where("save_stages") + ": key 'views.save_stages': expected one of the views or "
+                                "\"\", got \"" + s.save_stages + "\"");
+
+  const auto m = c.table("measurement");
+  s.band.toe_fraction = m.number_in("toe_fraction", imaging::toe_fraction_spec.minimum, imaging::toe_fraction_spec.maximum);
+  s.band.apex_fraction = m.number_in("apex_fraction", imaging::apex_fraction_spec.minimum, imaging::apex_fraction_spec.maximum);
+  s.band.validate(m.where());
+  s.sectors = integer_in(m, "sectors", 2, 360);
+  if (s.sectors % 2 != 0)
+    throw std::invalid_argument(m.where("sectors") + ": key 'measurement.sectors': expected an even number "
+                                "(opposite sectors are paired), got " + std::to_string(s.sectors));
+  s.bin_width = m.number_in("bin_width", 1e-5, 0.1);
+  return s;
+}
+
+SimulationOutcome simulate(const Setup& setup, std::uint64_t seed, int threads,
+                           const std::function<void(double, const std::string&)>& progress) {
+  const auto clock_start = std::chrono::steady_clock::now();
+  SimulationOutcome out;
+  dem::material::PairTable table;
+  const int stalk = table.add_material(setup.stalk);
+  const int steel = table.add_material(setup.steel);
+  table.set_pair("stalk", "stalk", setup.stalk_stalk);
+  table.set_pair("stalk", "steel", setup.stalk_steel);
+  table.set_pair("steel", "steel", setup.stalk_steel);  // never used: no steel-steel contact exists
+  dem::contact::ContactLaw law;
+  dem::contact::select_model(law, "rolling", setup.rolling_model);
+  dem::Simulation sim(table, law);
+  sim.set_threads(threads);
+
+  dem::walls::Wall plate;
+  plate.shape = dem::walls::Plane{};
+  plate.material = steel;
+  sim.add_wall(plate);
+  const std::size_t tube = sim.add_wall(cylinder_tube(setup, steel));
+
+  const StalkFactory factory(setup.stalk_template, setup.level);
+  out.spheres_per_stalk_max = factory.unit().shape.radii.size();
+  const auto& law_size = setup.stalk_template.size_law;
+  std::mt19937_64 rng(seed);
+
+  // The chassis (Figure 5a): stalks lying flat at random yaw on the steel plate, placed one by one
+  // where their footprints overlap none before them, then held fixed. Fixed here means: a mass and
+  // inertia 1e12 times their own (so a contact's effective mass is the moving stalk's, as against
+  // a wall) and their pose and velocity restored after every step.
+  // TODO(frozen bodies): use the DEM core's frozen bodies once they exist.
+  const double chassis_radius = 0.5 * setup.chassis_diameter;
+  std::vector<Footprint> footprints;
+  double footprint_area = 0.0;
+  struct Fixed {
+    Vec3 position;
+    Quaternion orientation;
+  };
+  std::vector<Fixed> fixed;
+  double chassis_top_sum = 0.0;
+  if (setup.chassis == "paved") {
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (int attempt = 0; attempt < setup.chassis_attempts; ++attempt) {
+      const auto size = dem::particle::draw_size(law_size, rng);
+      const double yaw = 2.0 * M_PI * unit(rng);
+      const double r = chassis_radius * std::sqrt(unit(rng)), phi = 2.0 * M_PI * unit(rng);
+      const double a_full = factory.unit().half_length * size.length, b_full = factory.unit().half_width * size.diameter;
+      Footprint f{r * std::cos(phi), r * std::sin(phi), std::cos(yaw), std::sin(yaw), a_full, b_full};
+      // Wholly on the disc: its farthest corner within the chassis radius.
+      const double corner = std::hypot(std::abs(f.x * f.ux + f.y * f.uy) + f.a, std::abs(-f.x * f.uy + f.y * f.ux) + f.b);
+      if (corner > chassis_radius) continue;
+      if (std::any_of(footprints.begin(), footprints.end(), [&](const Footprint& g) { return footprints_overlap(f, g); }))
+        continue;
+      footprints.push_back(f);
+      footprint_area += 4.0 * f.a * f.b;
+      const StalkBody body = factory.make(size.diameter, size.length);
+      const Quaternion q = Quaternion(Eigen::AngleAxisd(yaw, Vec3::UnitZ())) *
+                           Quaternion(Eigen::AngleAxisd(0.5 * M_PI, Vec3::UnitY()));
+      double low = std::numeric_limits<double>::infinity(), high = -low;
+      for (std::size_t k = 0; k < body.shape.radii.size(); ++k) {
+        const double z = (q * (body.shape.centres[k] - body.mass.centre)).z();
+        low = std::min(low, z - body.shape.radii[k]);
+        high = std::max(high, z + body.shape.radii[k]);
+      }
+      const Vec3 position(f.x, f.y, -low);
+      dem::clump::MassProperties heavy = body.mass;
+      heavy.mass *= 1e12;
+      heavy.inertia *= 1e12;
+      heavy.principal_moments *= 1e12;
+      sim.add_clump(body.shape, heavy, stalk, position, q, Vec3::Zero(), Vec3::Zero());
+      fixed.push_back({sim.clumps().position.back(), sim.clumps().orientation.back()});
+      chassis_top_sum += high - low;
+    }
+  }
+  out.chassis_stalks = fixed.size();
+  out.chassis_spheres = sim.spheres().size();
+  out.chassis_coverage = footprint_area / (M_PI * chassis_radius * chassis_radius);
+  out.chassis_top = fixed.empty() ? 0.0 : chassis_top_sum / static_cast<double>(fixed.size());
+  const std::vector<Vec3> fixed_sphere_positions(sim.spheres().position.begin(),
+                                                 sim.spheres().position.begin() + static_cast<long>(out.chassis_spheres));
+  auto hold_chassis = [&] {
+    auto& clumps = sim.clumps();
+    for (std::size_t c = 0; c < fixed.size(); ++c) {
+      clumps.position[c] = fixed[c].position;
+      clumps.orientation[c] = fixed[c].orientation;
+      clumps.velocity[c] = Vec3::Zero();
+      clumps.body_angular_momentum[c] = Vec3::Zero();
+    }
+    auto& spheres = sim.spheres();
+    for (std::size_t i = 0; i < out.chassis_spheres; ++i) {
+      spheres.position[i] = fixed_sphere_positions[i];
+      spheres.velocity[i] = Vec3::Zero();
+      spheres.angular_velocity[i] = Vec3::Zero();
+    }
+  };
+
+  // Time step: a fraction of the Rayleigh time of the smallest sphere any stalk can have.
+  const double smallest_radius = *std::min_element(factory.unit().shape.radii.begin(), factory.unit().shape.radii.end()) *
+                                 law_size.min_factor;
+  out.rayleigh_time = dem::integrate::rayleigh_time(smallest_radius, setup.stalk.density, setup.stalk.shear_modulus(),
+                                                    setup.stalk.poisson_ratio);
+  out.time_step = setup.time_step_fraction * out.rayleigh_time;
+  sim.set_time_step(out.time_step);
+
+  const std::size_t fixed_clumps = fixed.size();
+  auto free_kinetic = [&](double& energy, double& mass) {
+    energy = mass = 0.0;
+    const auto& clumps = sim.clumps();
+    for (std::size_t c = fixed_clumps; c < clumps.size(); ++c) {
+      const Vec3 w_body = clumps.body_angular_momentum[c].cwiseQuotient(clumps.principal_inertia[c]);
+      energy += 0.5 * clumps.mass[c] * clumps.velocity[c].squaredNorm() + 0.5 * clumps.body_angular_momentum[c].dot(w_body);
+      mass += clumps.mass[c];
+    }
+  };
+  auto highest_free_top = [&] {
+    double top = 0.0;
+    const auto& s = sim.spheres();
+    for (std::size_t i = out.chassis_spheres; i < s.size(); ++i) top = std::max(top, s.position[i].z() + s.radius[i]);
+    return top;
+  };
+
+  // The particle factory: a region at the top of the cylinder, a batch each interval.
+  dem::particles::InsertionRegion region;
+  region.cylinder_radius = 0.5 * setup.cylinder_diameter;
+  region.lo = Vec3(0, 0, setup.cylinder_height - setup.insertion_depth);
+  region.hi = Vec3(0, 0, setup.cylinder_height);
+  const dem::particles::SizeDistribution sizes{factory.unit().bounding_radius, law_size.min_factor, law_size.max_factor};
+  const bool uniform_scale = !law_size.independent;
+  std::uint64_t batch = 0;
+  double next_insertion = 0.0, last_insertion = 0.0;
+  auto insert_batch = [&] {
+    const std::size_t wanted = static_cast<std::size_t>(setup.count) - out.stalks_inserted;
+    const auto& s = sim.spheres();
+    std::vector<Vec3> existing(s.position.begin() + static_cast<long>(out.chassis_spheres), s.position.end());
+    std::vector<double> radii(s.radius.begin() + static_cast<long>(out.chassis_spheres), s.radius.end());
+    const auto placements =
+        dem::particles::random_placements(region, sizes, wanted, seed * 1000003ULL + ++batch, existing, radii);
+    for (const auto& p : placements) {
+      double fd = p.scale, fl = p.scale;
+      if (!uniform_scale) {
+        const auto f = dem::particle::draw_size(law_size, rng);
+        // the bounding sphere was sized for p.scale: keep both factors within it
+        fd = std::min(f.diameter, p.scale);
+        fl = std::min(f.length, p.scale);
+      }
+      const StalkBody body = factory.make(fd, fl);
+      sim.add_clump(body.shape, body.mass, stalk, p.position, p.orientation, Vec3::Zero(), Vec3::Zero());
+    }
+    out.stalks_inserted += placements.size();
+    if (!placements.empty()) last_insertion = sim.time();
+  };
+
+  const dem::Box keep{Vec3(-chassis_radius, -chassis_radius, -0.05),
+                      Vec3(chassis_radius, chassis_radius, setup.cylinder_height + 1.0)};
+  std::string phase = "fill";
+  double next_sample = 0.0;
+  const double total = setup.total_time;
+  while (true) {
+    const double t = sim.time();
+    if (phase == "fill" && t >= next_insertion - 1e-12) {
+      insert_batch();
+      next_insertion += setup.insertion_interval;
+      if (out.stalks_inserted >= static_cast<std::size_t>(setup.count)) phase = "settle";
+    }
+    if (t >= next_sample - 1e-12) {
+      next_sample += setup.sample_interval;
+      out.stalks_removed += sim.remove_outside(keep);
+      double energy, mass;
+      free_kinetic(energy, mass);
+      const double rms = mass > 0 ? std::sqrt(2.0 * energy / mass) : 0.0;
+      const double lift = sim.walls()[tube].translation.z();
+      out.series.push_back({t, phase, sim.clumps().size() - fixed_clumps, energy, rms, lift});
+      out.final_rms_speed = rms;
+      const bool at_rest = rms < setup.rest_speed;
+      if (t >= total - 1e-12) break;
+      if (phase == "fill" || phase == "settle") {
+        const bool all_in = phase == "settle";
+        const bool settled = setup.rest_ends_phases && all_in && t - last_insertion > setup.insertion_interval && at_rest;
+        if (t >= setup.settle_time - 1e-12 || settled) {
+          phase = "lift";
+          out.settle_end = t;
+          sim.walls()[tube].motion.start_time = t;
+        }
+      } else if (phase == "lift") {
+        if (lift > highest_free_top()) {
+          phase = "rest";
+          out.cleared_time = t;
+        }
+      } else if (phase == "rest" && setup.rest_ends_phases && at_rest) {
+        out.at_rest = true;
+        break;
+      }
+      if (progress)
+        progress(t / total, phase + ", " + std::to_string(sim.clumps().size() - fixed_clumps) + " stalks, v_rms " +
+                                std::to_string(rms).substr(0, 6) + " m/s");
+    }
+    sim.step();
+    hold_chassis();
+  }
+  if (!setup.rest_ends_phases) out.at_rest = out.cleared_time >= 0 && out.final_rms_speed < setup.rest_speed;
+  out.end_time = sim.time();
+  out.steps = sim.step_count();
+  const auto& s = sim.spheres();
+  for (std::size_t i = 0; i < s.size(); ++i)
+    out.spheres.push_back(
+        {{{s.position[i].x(), s.position[i].y(), s.position[i].z()}, s.radius[i]}, i < out.chassis_spheres});
+  out.pile_spheres = s.size() - out.chassis_spheres;
+  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
+  return out;
+}
+
+GeometricAngle geometric_angle(const std::vector<imaging::render::Sphere>& pile, double base_z, int sectors,
+                               double bin_width, const imaging::SideBand& band) {
+  if (pile.empty()) throw std::invalid_argument("geometric angle: the pile has no spheres");
+  double cx = 0, cy = 0, w = 0, rmax = 0;
+  for (const auto& s : pile) {
+    const double m = s.radius * s.radius * s.radius;
+    cx += m * s.centre[0];
+    cy += m * s.centre[1];
+    w += m;
+  }
+  cx /= w;
+  cy /= w;
+  for (const auto& s : pile) rmax = std::max(rmax, std::hypot(s.centre[0] - cx, s.centre[1] - cy) + s.radius);
+  const int bins = static_cast<int>(std::ceil(rmax / bin_width)) + 1;
+  const double lowest = -std::numeric_limits<double>::infinity();
+  std::vector<std::vector<double>> top(static_cast<std::size_t>(sectors), std::vector<double>(bins, lowest));
+  const double sector_width = 2.0 * M_PI / sectors;
+  for (const auto& s : pile) {
+    const double dx = s.centre[0] - cx, dy = s.centre[1] - cy;
+    const double rho = std::hypot(dx, dy);
+    double phi = std::atan2(dy, dx);
+    if (phi < 0) phi += 2.0 * M_PI;
+    const int k = std::min(sectors - 1, static_cast<int>(phi / sector_width));
+    const int b0 = std::max(0, static_cast<int>(std::floor((rho - s.radius) / bin_width)));
+    const int b1 = std::min(bins - 1, static_cast<int>(std::ceil((rho + s.radius) / bin_width)));
+    for (int b = b0; b <= b1; ++b) {
+      const double r = (b + 0.5) * bin_width, d = r - rho;
+      if (std::abs(d) >= s.radius) continue;
+      const double h = s.centre[2] + std::sqrt(s.radius * s.radius - d * d) - base_z;
+      top[k][b] = std::max(top[k][b], h);
+    }
+  }
+  GeometricAngle g;
+  std::vector<double> sides;
+  for (int k = 0; k < sectors / 2; ++k) {
+    std::vector<double> x, h;
+    for (int side = 0; side < 2; ++side) {
+      const int sector = k + side * sectors / 2;
+      for (int b = 0; b < bins; ++b)
+        if (top[sector][b] > 0.0) {
+          const double r = (b + 0.5) * bin_width;
+          x.push_back(side == 0 ? -r : r);
+          h.push_back(top[sector][b]);
+        }
+    }
+    const double azimuth = (k + 0.5) * sector_width * 180.0 / M_PI;
+    const auto fit = imaging::fit_profile_sides(x, h, band, "geometric profile of sectors at " +
+                                                               std::to_string(static_cast<int>(azimuth)) + " deg", 5);
+    g.pairs.push_back({azimuth, fit});
+    sides.push_back(fit.left.angle_deg);
+    sides.push_back(fit.right.angle_deg);
+  }
+  g.angle_deg = std::accumulate(sides.begin(), sides.end(), 0.0) / static_cast<double>(sides.size());
+  double ss = 0;
+  for (double a : sides) ss += (a - g.angle_deg) * (a - g.angle_deg);
+  g.sd_deg = sides.size() > 1 ? std::sqrt(ss / static_cast<double>(sides.size() - 1)) : 0.0;
+  return g;
+}
+
+imaging::ProfileFit silhouette_angle(const std::vector<imaging::render::Sphere>& pile, const std::string& direction,
+                                     double base_z, double bin_width, const imaging::SideBand& band) {
+  const int axis = (direction == "+X" || direction == "-X") ? 1 : 0;  // the horizontal picture axis
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const auto& s : pile) {
+    lo = std::min(lo, s.centre[axis] - s.radius);
+    hi = std::max(hi, s.centre[axis] + s.radius);
+  }
+  const int bins = static_cast<int>(std::ceil((hi - lo) / bin_width)) + 1;
+  std::vector<double> top(bins, -std::numeric_limits<double>::infinity());
+  for (const auto& s : pile) {
+    const int b0 = std::max(0, static_cast<int>(std::floor((s.centre[axis] - s.radius - lo) / bin_width)));
+    const int b1 = std::min(bins - 1, static_cast<int>(std::ceil((s.centre[axis] + s.radius - lo) / bin_width)));
+    for (int b = b0; b <= b1; ++b) {
+      const double d = lo + (b + 0.5) * bin_width - s.centre[axis];
+      if (std::abs(d) >= s.radius) continue;
+      top[b] = std::max(top[b], s.centre[2] + std::sqrt(s.radius * s.radius - d * d) - base_z);
+    }
+  }
+  std::vector<double> x, h;
+  for (int b = 0; b < bins; ++b)
+    if (top[b] > 0.0) {
+      x.push_back(lo + (b + 0.5) * bin_width);
+      h.push_back(top[b]);
+    }
+  return imaging::fit_profile_sides(x, h, band, "silhouette from positions, view " + direction);
+}
+
+imaging::render::Camera view_camera(const Setup& setup, const std::string& direction) {
+  imaging::render::Camera camera;
+  const double sign = direction[0] == '-' ? -1.0 : 1.0;
+  camera.direction = direction[1] == 'X' ? std::array<double, 3>{sign, 0, 0} : std::array<double, 3>{0, sign, 0};
+  camera.field_width = setup.field_width;
+  camera.width_px = setup.width_px;
+  camera.height_px = setup.height_px;
+  camera.supersampling = setup.supersampling;
+  const double field_height = setup.field_width * setup.height_px / setup.width_px;
+  camera.look_at = {0.0, 0.0, 0.5 * field_height - 0.02 * field_height};
+  return camera;
+}
+
+}  // namespace calbench::lab::repose

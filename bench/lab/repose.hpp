@@ -1,0 +1,126 @@
+#pragma once
+// The cylinder-lifting angle-of-repose test, virtual half [Liu et al., cotton stalk DEM calibration,
+// open access, sections 2.4.1-2.4.2]: stalks generated at the top of a 100 mm x 200 mm steel cylinder
+// standing on a chassis paved with fixed stalks, settled (1.8 s with the generation), the cylinder
+// lifted at 50 mm/s so that they flow out from its bottom into a pile, run until the pile is at rest
+// or 5 s. The pile is photographed along +X and +Y (imaging/render/orthographic.hpp) and measured by
+// the same image pipeline as a photograph (imaging/repose_image.hpp); the mean of the views is the
+// angle, as in the paper. Beside it, the angle from particle positions: the outer surface of each
+// azimuthal sector, fitted with the same apex and toe rule (imaging/line_fit.hpp).
+//
+// Config: data/lab/repose.toml. `calbench run repose` registers it (repose.cpp).
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "bench/config/strict_toml.hpp"
+#include "dem/material/material.hpp"
+#include "dem/particle/stalk.hpp"
+#include "imaging/line_fit.hpp"
+#include "imaging/render/orthographic.hpp"
+
+namespace calbench::lab::repose {
+
+/// Everything the test reads from its config, in SI units.
+struct Setup {
+  // contact
+  std::string rolling_model = "cdt";
+  dem::material::PairParameters stalk_stalk, stalk_steel;
+  // materials (Table 1) and the time-scale knob
+  dem::material::Material stalk, steel;
+  double table1_stalk_youngs_modulus = 0.0;  ///< [Pa] what Table 1 prints, for the report
+  // particles
+  dem::particle::StalkTemplate stalk_template;
+  std::string level;
+  int count = 0;
+  // apparatus
+  double cylinder_diameter = 0.1, cylinder_height = 0.2, lift_speed = 0.05;
+  int cylinder_facets = 96;
+  std::string chassis = "paved";
+  double chassis_diameter = 0.34;
+  int chassis_attempts = 40000;
+  // procedure
+  double time_step_fraction = 0.2, settle_time = 1.8, total_time = 5.0;
+  double insertion_interval = 0.1, insertion_depth = 0.08;
+  double rest_speed = 0.005, sample_interval = 0.01;
+  bool rest_ends_phases = true;
+  // observation
+  std::vector<std::string> views;
+  double field_width = 0.3;
+  int width_px = 1500, height_px = 500, supersampling = 2;
+  std::string save_stages;
+  imaging::SideBand band;
+  int sectors = 8;
+  double bin_width = 0.002;
+  int repeats = 1;
+};
+
+/// Reads the whole config (strictly: ranges named in errors); materials from Table 1 of the paper.
+Setup read_setup(const config::Table& config);
+
+/// One sphere of the final state, and whether it belongs to the pile or to the fixed chassis.
+struct PileSphere {
+  imaging::render::Sphere sphere;
+  bool chassis = false;
+};
+
+/// One row of the kinetic-energy series.
+struct Sample {
+  double time;            ///< [s]
+  std::string phase;      ///< "fill", "settle", "lift", "rest"
+  std::size_t stalks;     ///< free (pile) stalks in the simulation
+  double kinetic_energy;  ///< [J] of the free stalks, translational + rotational
+  double rms_speed;       ///< [m/s] sqrt(2 KE / M)
+  double lift;            ///< [m] cylinder travel
+};
+
+struct SimulationOutcome {
+  std::vector<PileSphere> spheres;   ///< final state
+  std::vector<Sample> series;
+  std::size_t stalks_inserted = 0, stalks_removed = 0, chassis_stalks = 0;
+  std::size_t spheres_per_stalk_max = 0, pile_spheres = 0, chassis_spheres = 0;
+  double chassis_coverage = 0.0;     ///< [1] fraction of the chassis disc covered by stalk footprints
+  double chassis_top = 0.0;          ///< [m] mean height of the chassis stalks' tops (base of the pile)
+  double time_step = 0.0, rayleigh_time = 0.0;  ///< [s]
+  double settle_end = 0.0;           ///< [s] when the lift began
+  double cleared_time = -1.0;        ///< [s] when the cylinder's bottom passed the top of the stalks (-1: never)
+  double end_time = 0.0;             ///< [s]
+  bool at_rest = false;              ///< ended by the rest criterion (not by total_time)
+  double final_rms_speed = 0.0;      ///< [m/s]
+  std::uint64_t steps = 0;
+  double wall_seconds = 0.0;
+};
+
+/// Runs one repeat. `progress(fraction, detail)` is called now and then.
+SimulationOutcome simulate(const Setup& setup, std::uint64_t seed, int threads,
+                           const std::function<void(double, const std::string&)>& progress = {});
+
+/// The angle from particle positions [our cross-check of the paper's image route]: the pile's
+/// spheres are split into `sectors` azimuthal sectors around the pile's centre (mass-weighted
+/// centroid in x, y); in each, the outer surface height over radial bins of `bin_width` is the
+/// highest sphere top above the bin, z_i + sqrt(r_i^2 - (r - rho_i)^2), measured from `base_z`.
+/// Opposite sectors form one profile (x = -r, +r) fitted by imaging::fit_profile_sides with `band`.
+struct SectorFit {
+  double azimuth_deg;   ///< [deg] direction of the first sector of the pair
+  imaging::ProfileFit fit;
+};
+struct GeometricAngle {
+  std::vector<SectorFit> pairs;
+  double angle_deg = 0.0;  ///< mean over all sides of all pairs
+  double sd_deg = 0.0;     ///< sd of the one-sided angles
+};
+GeometricAngle geometric_angle(const std::vector<imaging::render::Sphere>& pile, double base_z, int sectors,
+                               double bin_width, const imaging::SideBand& band);
+
+/// The silhouette a camera along `direction` ("+X", "+Y", "-X", "-Y") sees, computed from the
+/// spheres (the highest sphere top over each horizontal bin of `bin_width`, over all depths), fitted
+/// the same way: what the image pipeline should give back for the same view.
+imaging::ProfileFit silhouette_angle(const std::vector<imaging::render::Sphere>& pile, const std::string& direction,
+                                     double base_z, double bin_width, const imaging::SideBand& band);
+
+/// The camera of a view ("+X" looks along +X ...), centred on the cylinder axis, its picture's
+/// bottom edge just below the steel plate.
+imaging::render::Camera view_camera(const Setup& setup, const std::string& direction);
+
+}  // namespace calbench::lab::repose

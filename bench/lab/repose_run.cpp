@@ -1,0 +1,209 @@
+// `calbench run repose`: the cylinder-lifting test of section 2.4 [Liu et al., cotton stalk DEM
+// calibration, open access], the simulation in repose.cpp, the photographs and the result here.
+#include <cctype>
+#include <cstdio>
+#include <numeric>
+#include <sstream>
+#include <stdexcept>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "bench/lab/lab_test.hpp"
+#include "bench/lab/repose.hpp"
+#include "bench/paper/paper_data.hpp"
+#include "imaging/repose_image.hpp"
+
+namespace calbench::lab {
+namespace {
+
+std::string view_stem(const std::string& direction) {
+  return std::string("view_") + (direction[0] == '+' ? "plus_" : "minus_") +
+         static_cast<char>(std::tolower(static_cast<unsigned char>(direction[1])));
+}
+
+nlohmann::json side_json(const imaging::SideFit& s) {
+  return {{"angle_deg", s.angle_deg}, {"r2", s.line.r_squared}, {"points", s.line.points},
+          {"rms_residual", s.line.rms_residual}};
+}
+
+nlohmann::json pair_json(const dem::material::PairParameters& p) {
+  return {{"restitution", p.restitution}, {"static_friction", p.sliding_friction}, {"rolling_friction", p.rolling_friction}};
+}
+
+double mean_of(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size()); }
+
+LabResult run(const config::Table& config, RunContext& ctx) {
+  const repose::Setup setup = repose::read_setup(config);
+  ctx.config_read();
+  const auto paper = paper::load_paper_data();
+
+  LabResult result;
+  result.quantity = "angle of repose";
+  result.symbol = "theta";
+  result.unit = "deg";
+  result.equation = "section 2.4.1: tan(theta) = slope of the least-squares boundary line; mean of the +X and +Y views";
+  result.inputs = {
+      {"stalk_stalk", pair_json(setup.stalk_stalk)},
+      {"stalk_steel", pair_json(setup.stalk_steel)},
+      {"rolling_model", setup.rolling_model},
+      {"level", setup.level},
+      {"count", setup.count},
+      {"stalk_youngs_modulus", setup.stalk.youngs_modulus},
+      {"stalk_youngs_modulus_table1", setup.table1_stalk_youngs_modulus},
+      {"stalk_density", setup.stalk.density},
+      {"stalk_poisson_ratio", setup.stalk.poisson_ratio},
+      {"steel", {{"density", setup.steel.density}, {"youngs_modulus", setup.steel.youngs_modulus},
+                 {"poisson_ratio", setup.steel.poisson_ratio}}},
+      {"cylinder_diameter", setup.cylinder_diameter},
+      {"cylinder_height", setup.cylinder_height},
+      {"lift_speed", setup.lift_speed},
+      {"chassis", setup.chassis},
+      {"chassis_diameter", setup.chassis_diameter},
+      {"time_step_fraction", setup.time_step_fraction},
+      {"settle_time", setup.settle_time},
+      {"total_time", setup.total_time},
+      {"rest_speed", setup.rest_speed},
+      {"rest_ends_phases", setup.rest_ends_phases},
+      {"repeats", setup.repeats}};
+
+  imaging::ReposeImageOptions options;
+  options.polarity = imaging::Polarity::dark;
+  options.band = setup.band;
+
+  nlohmann::json repeats = nlohmann::json::array();
+  std::vector<double> all_geometric;
+  for (int k = 0; k < setup.repeats; ++k) {
+    const std::uint64_t seed = ctx.seed + 7919ULL * static_cast<std::uint64_t>(k);
+    const std::string suffix = setup.repeats > 1 ? "_r" + std::to_string(k + 1) : "";
+    Progress bar("repose" + (setup.repeats > 1 ? " " + std::to_string(k + 1) + "/" + std::to_string(setup.repeats) : ""),
+                 ctx.show_progress);
+    const auto outcome = repose::simulate(setup, seed, ctx.threads,
+                                          [&](double f, const std::string& d) { bar.update(f, d); });
+    bar.finish();
+
+    std::ostringstream series;
+    series << "time_s,phase,stalks,kinetic_energy_J,rms_speed_m_per_s,lift_m\n";
+    for (const auto& s : outcome.series)
+      series << s.time << ',' << s.phase << ',' << s.stalks << ',' << s.kinetic_energy << ',' << s.rms_speed << ','
+             << s.lift << '\n';
+    ctx.write_artefact("series" + suffix + ".csv", series.str());
+    if (k == 0)
+      ctx.plot("series.png",
+               "set datafile separator ','\nset key top right\nset xlabel 'time [s]'\nset ylabel 'rms speed [m/s]'\n"
+               "set logscale y\nset y2label 'cylinder lift [mm]'\nset y2tics\nset ytics nomirror\n"
+               "set title 'Repose test: stalks'' rms speed and the cylinder lift'\n"
+               "plot 'series.csv' using 1:5 skip 1 with lines lw 2 title 'rms speed sqrt(2 KE / M)', "
+               "'' using 1:($6*1000) skip 1 axes x1y2 with lines lw 2 dt 2 title 'lift'");
+
+    std::ostringstream pile_csv;
+    pile_csv << "x_m,y_m,z_m,radius_m,chassis\n";
+    std::vector<imaging::render::Sphere> all, pile;
+    for (const auto& s : outcome.spheres) {
+      all.push_back(s.sphere);
+      if (!s.chassis) pile.push_back(s.sphere);
+      pile_csv << s.sphere.centre[0] << ',' << s.sphere.centre[1] << ',' << s.sphere.centre[2] << ',' << s.sphere.radius
+               << ',' << (s.chassis ? 1 : 0) << '\n';
+    }
+    ctx.write_artefact("spheres" + suffix + ".csv", pile_csv.str());
+    if (pile.empty()) throw std::runtime_error("repose: no stalk is left on the chassis (all fell off or none was made)");
+
+    nlohmann::json views = nlohmann::json::array();
+    std::vector<double> view_angles;
+    for (const auto& direction : setup.views) {
+      const auto camera = repose::view_camera(setup, direction);
+      const cv::Mat image = imaging::render::render(all, camera);
+      std::vector<unsigned char> png;
+      cv::imencode(".png", image, png);
+      const std::string stem = view_stem(direction) + suffix;
+      ctx.write_artefact(stem + ".png", std::string(png.begin(), png.end()));
+      imaging::ReposeImageStages stages;
+      const bool save = k == 0 && direction == setup.save_stages;
+      imaging::ReposeImageResult measured;
+      try {
+        measured = imaging::measure_repose_image(image, options, "view " + direction, save ? &stages : nullptr);
+      } catch (const std::invalid_argument& e) {
+        throw std::runtime_error(std::string("repose: the image pipeline could not measure view ") + direction + " (" +
+                                 stem + ".png): " + e.what());
+      }
+      if (save)
+        for (const auto& path : imaging::write_stages(stages, ctx.out, stem))
+          ctx.artefacts.push_back(path.filename().string());
+      const auto from_positions = repose::silhouette_angle(pile, direction, outcome.chassis_top, setup.bin_width, setup.band);
+      view_angles.push_back(measured.angle_deg());
+      views.push_back({{"direction", direction},
+                       {"image", stem + ".png"},
+                       {"angle_deg", measured.angle_deg()},
+                       {"left", side_json(measured.left)},
+                       {"right", side_json(measured.right)},
+                       {"pile_height_px", measured.height_px},
+                       {"base_strip", measured.base_strip},
+                       {"silhouette_from_positions",
+                        {{"angle_deg", from_positions.angle_deg()},
+                         {"left", side_json(from_positions.left)},
+                         {"right", side_json(from_positions.right)},
+                         {"height_m", from_positions.height}}}});
+    }
+    const double views_mean = mean_of(view_angles);
+    if (setup.repeats == 1)
+      result.samples = view_angles;
+    else
+      result.samples.push_back(views_mean);
+
+    const auto geometric =
+        repose::geometric_angle(pile, outcome.chassis_top, setup.sectors, setup.bin_width, setup.band);
+    all_geometric.push_back(geometric.angle_deg);
+    nlohmann::json sectors = nlohmann::json::array();
+    for (const auto& p : geometric.pairs)
+      sectors.push_back({{"azimuth_deg", p.azimuth_deg},
+                         {"left", side_json(p.fit.left)},
+                         {"right", side_json(p.fit.right)},
+                         {"height_m", p.fit.height}});
+    repeats.push_back(
+        {{"seed", seed},
+         {"views", views},
+         {"angle_deg", views_mean},
+         {"geometric", {{"angle_deg", geometric.angle_deg}, {"sd_deg", geometric.sd_deg}, {"sector_pairs", sectors}}},
+         {"image_minus_geometric_deg", views_mean - geometric.angle_deg},
+         {"stalks_requested", setup.count},
+         {"stalks_inserted", outcome.stalks_inserted},
+         {"stalks_removed", outcome.stalks_removed},
+         {"stalks_in_pile", outcome.series.empty() ? 0 : outcome.series.back().stalks},
+         {"pile_spheres", outcome.pile_spheres},
+         {"spheres_per_stalk", outcome.spheres_per_stalk_max},
+         {"chassis_stalks", outcome.chassis_stalks},
+         {"chassis_spheres", outcome.chassis_spheres},
+         {"chassis_coverage", outcome.chassis_coverage},
+         {"chassis_top_m", outcome.chassis_top},
+         {"time_step_s", outcome.time_step},
+         {"rayleigh_time_s", outcome.rayleigh_time},
+         {"settle_end_s", outcome.settle_end},
+         {"cylinder_cleared_s", outcome.cleared_time},
+         {"end_s", outcome.end_time},
+         {"lift_duration_s", outcome.end_time - outcome.settle_end},
+         {"at_rest", outcome.at_rest},
+         {"final_rms_speed_m_per_s", outcome.final_rms_speed},
+         {"steps", outcome.steps},
+         {"simulation_wall_seconds", outcome.wall_seconds}});
+  }
+
+  result.details = {
+      {"repeats", repeats},
+      {"geometric_angle_deg", mean_of(all_geometric)},
+      {"note", "angle_deg samples: the image angle of each view (one repeat) or the mean of the views per repeat; "
+               "geometric: outer surface per azimuthal sector from particle positions, same apex and toe rule"},
+      {"paper",
+       {{"physical", {{"mean_deg", paper.repose_angle.mean}, {"sd_deg", paper.repose_angle.sd},
+                      {"n", paper.repose_angle.n}, {"section", paper.repose_angle.section}}},
+        {"edem_verification_deg", paper.verification_deg},
+        {"edem_verification_mean_deg", paper.verification_mean_deg},
+        {"note", "reported beside the result, never used to tune it (data/cotton_stalk/measurements.toml, "
+                 "verification.csv; Liu et al., sections 2.4.1 and 3.2)"}}}};
+  return result;
+}
+
+}  // namespace
+
+const LabTestRegistration registration{"repose", "Angle of repose by cylinder lifting, +X and +Y views (2.4)",
+                                       "lab/repose.toml", run};
+
+}  // namespace calbench::lab
