@@ -76,6 +76,7 @@ std::size_t Simulation::add_clump(const clump::ClumpShape& shape, const clump::M
   clumps_.mass.push_back(properties.mass);
   clumps_.force.push_back(Vec3::Zero());
   clumps_.torque.push_back(Vec3::Zero());
+  clumps_.fixed.push_back(0);
   clumps_.first_sphere.push_back(static_cast<std::uint32_t>(spheres_.size()));
   clumps_.sphere_count.push_back(static_cast<std::uint32_t>(shape.radii.size()));
   const Mat3 to_body = properties.principal_axes.transpose();
@@ -120,83 +121,120 @@ double Simulation::rayleigh_time() const {
   return smallest;
 }
 
-void Simulation::update_clump_members() {
-  for (std::size_t c = 0; c < clumps_.size(); ++c) {
-    const Mat3 rotation = clumps_.orientation[c].toRotationMatrix();
-    const Vec3 omega = clumps_.angular_velocity(c);
-    for (std::uint32_t k = 0; k < clumps_.sphere_count[c]; ++k) {
-      const std::size_t s = clumps_.first_sphere[c] + k;
-      const Vec3 arm = rotation * body_offset_[s];
-      spheres_.position[s] = clumps_.position[c] + arm;
-      spheres_.velocity[s] = clumps_.velocity[c] + omega.cross(arm);
-      spheres_.angular_velocity[s] = omega;
-    }
-  }
+int Simulation::team_size_for(std::size_t spheres) const {
+  // Small systems run on one thread: a parallel region costs more than their whole step.
+  return spheres >= 256 ? threads_ : 1;
 }
 
-void Simulation::kick(double half_dt) {
-  const std::size_t n = spheres_.size();
-  auto& s = spheres_;
-#pragma omp parallel for schedule(static) num_threads(threads_) if (n > 4096)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (s.body[i] >= 0) continue;
-    s.velocity[i] += half_dt * (s.force[i] / s.mass[i] + gravity_);
-    s.angular_velocity[i] += (half_dt / s.inertia[i]) * s.torque[i];
-  }
-  for (std::size_t c = 0; c < clumps_.size(); ++c) {
-    clumps_.velocity[c] += half_dt * (clumps_.force[c] / clumps_.mass[c] + gravity_);
-    clumps_.body_angular_momentum[c] += half_dt * (clumps_.orientation[c].conjugate() * clumps_.torque[c]);
-  }
+void Simulation::fix_sphere(std::size_t i) {
+  if (i >= spheres_.size()) throw std::invalid_argument("fix_sphere: no sphere " + std::to_string(i));
+  if (spheres_.body[i] >= 0)
+    throw std::invalid_argument("fix_sphere: sphere " + std::to_string(i) + " belongs to clump " +
+                                std::to_string(spheres_.body[i]) + "; fix the clump");
+  spheres_.fixed[i] = 1;
+  spheres_.velocity[i] = spheres_.angular_velocity[i] = Vec3::Zero();
+  neighbours_.invalidate();
+  forces_valid_ = false;
 }
 
-void Simulation::drift(double dt) {
-  const std::size_t n = spheres_.size();
-  auto& s = spheres_;
-#pragma omp parallel for schedule(static) num_threads(threads_) if (n > 4096)
-  for (std::size_t i = 0; i < n; ++i)
-    if (s.body[i] < 0) s.position[i] += dt * s.velocity[i];
-  // Symmetric splitting of the free rotor (Dullweber, Leimkuhler, McLachlan 1997, the
-  // "NO_SQUISH" family): symplectic, |L| exact, energy error bounded, correct for any inertia.
-  for (std::size_t c = 0; c < clumps_.size(); ++c) {
-    clumps_.position[c] += dt * clumps_.velocity[c];
-    Quaternion& q = clumps_.orientation[c];
-    Vec3& momentum = clumps_.body_angular_momentum[c];
-    const Vec3& inertia = clumps_.principal_inertia[c];
-    rotate_about_body_axis(0, 0.5 * dt, q, momentum, inertia);
-    rotate_about_body_axis(1, 0.5 * dt, q, momentum, inertia);
-    rotate_about_body_axis(2, dt, q, momentum, inertia);
-    rotate_about_body_axis(1, 0.5 * dt, q, momentum, inertia);
-    rotate_about_body_axis(0, 0.5 * dt, q, momentum, inertia);
-    q.normalize();
+void Simulation::fix_clump(std::size_t c) {
+  if (c >= clumps_.size()) throw std::invalid_argument("fix_clump: no clump " + std::to_string(c));
+  clumps_.fixed[c] = 1;
+  clumps_.velocity[c] = clumps_.body_angular_momentum[c] = Vec3::Zero();
+  for (std::uint32_t k = 0; k < clumps_.sphere_count[c]; ++k) {
+    const std::size_t m = clumps_.first_sphere[c] + k;
+    spheres_.fixed[m] = 1;
+    spheres_.velocity[m] = spheres_.angular_velocity[m] = Vec3::Zero();
   }
+  neighbours_.invalidate();
+  forces_valid_ = false;
 }
 
 void Simulation::step() {
   if (!forces_valid_) compute_forces();
-  const double dt = time_step_;
-  kick(0.5 * dt);
-  drift(dt);
-  update_clump_members();
+  const double dt = time_step_, half_dt = 0.5 * dt;
+  auto& s = spheres_;
+  auto& c = clumps_;
+  const std::size_t n = s.size();
+  const bool list_valid = neighbours_.valid(n);
+  bool moved = !list_valid;
+  // First half kick and drift in one pass (free spheres, then clumps with their constituents), which
+  // also asks whether any sphere left its Verlet skin.
+#pragma omp parallel num_threads(team_size_for(n)) reduction(|| : moved)
+  {
+#pragma omp for schedule(static) nowait
+    for (std::size_t i = 0; i < n; ++i) {
+      if (s.body[i] >= 0 || s.fixed[i]) continue;
+      s.velocity[i] += half_dt * ((1.0 / s.mass[i]) * s.force[i] + gravity_);
+      s.angular_velocity[i] += (half_dt / s.inertia[i]) * s.torque[i];
+      s.position[i] += dt * s.velocity[i];
+      moved = moved || (list_valid && neighbours_.moved_too_far(i, s.position[i]));
+    }
+#pragma omp for schedule(static) nowait
+    for (std::size_t k = 0; k < c.size(); ++k) {
+      if (c.fixed[k]) continue;
+      c.velocity[k] += half_dt * (c.force[k] / c.mass[k] + gravity_);
+      c.body_angular_momentum[k] += half_dt * (c.orientation[k].conjugate() * c.torque[k]);
+      drift_clump(k, dt);
+      update_members_of(k);
+      for (std::uint32_t m = c.first_sphere[k]; m < c.first_sphere[k] + c.sphere_count[k]; ++m)
+        moved = moved || (list_valid && neighbours_.moved_too_far(m, s.position[m]));
+    }
+  }
   for (auto& w : walls_) w.advance(time_, dt);
   time_ += dt;
   ++step_count_;
-  compute_forces();
-  kick(0.5 * dt);
-  update_clump_members();
+  evaluate(moved, half_dt);
+}
+
+void Simulation::drift_clump(std::size_t k, double dt) {
+  // Symmetric splitting of the free rotor (Dullweber, Leimkuhler, McLachlan 1997, the
+  // "NO_SQUISH" family): symplectic, |L| exact, energy error bounded, correct for any inertia.
+  clumps_.position[k] += dt * clumps_.velocity[k];
+  Quaternion& q = clumps_.orientation[k];
+  Vec3& momentum = clumps_.body_angular_momentum[k];
+  const Vec3& inertia = clumps_.principal_inertia[k];
+  rotate_about_body_axis(0, 0.5 * dt, q, momentum, inertia);
+  rotate_about_body_axis(1, 0.5 * dt, q, momentum, inertia);
+  rotate_about_body_axis(2, dt, q, momentum, inertia);
+  rotate_about_body_axis(1, 0.5 * dt, q, momentum, inertia);
+  rotate_about_body_axis(0, 0.5 * dt, q, momentum, inertia);
+  q.normalize();
+}
+
+void Simulation::update_members_of(std::size_t c) {
+  const Mat3 rotation = clumps_.orientation[c].toRotationMatrix();
+  const Vec3 omega = clumps_.angular_velocity(c);
+  for (std::uint32_t k = 0; k < clumps_.sphere_count[c]; ++k) {
+    const std::size_t s = clumps_.first_sphere[c] + k;
+    const Vec3 arm = rotation * body_offset_[s];
+    spheres_.position[s] = clumps_.position[c] + arm;
+    spheres_.velocity[s] = clumps_.velocity[c] + omega.cross(arm);
+    spheres_.angular_velocity[s] = omega;
+  }
+}
+
+void Simulation::update_clump_members() {
+  for (std::size_t c = 0; c < clumps_.size(); ++c) update_members_of(c);
 }
 
 void Simulation::compute_forces() {
+  evaluate(!neighbours_.valid(spheres_.size()) || neighbours_.needs_rebuild(spheres_.position, threads_), 0.0);
+}
+
+void Simulation::evaluate(bool moved, double half_dt) {
   auto& s = spheres_;
   const std::size_t n = s.size();
   const std::size_t wall_count = walls_.size();
   if (n > 0 && skin_ < 0) skin_ = 0.1 * *std::max_element(s.radius.begin(), s.radius.end());
-  if (!wall_candidates_valid_ || neighbours_.needs_rebuild(s.position, threads_) || walls_moved_beyond_skin()) {
-    if (spatial_sorting_ && clumps_.size() == 0 && n > 1) sort_spatially();
-    neighbours_.build(s.position, s.radius, s.body, skin_, threads_);
+  if (moved || !wall_candidates_valid_ || walls_moved_beyond_skin()) {
+    // Renumbering pays off only once positions have mixed; every few builds is enough, and it
+    // saves carrying the whole list's history through a permutation at every build.
+    if (spatial_sorting_ && clumps_.size() == 0 && n > 1 && builds_since_sort_++ % 8 == 0) sort_spatially();
+    neighbours_.build(s.position, s.radius, s.body, s.fixed, skin_, threads_);
     build_wall_candidates();
   }
-  // Small systems run on one thread: a parallel region costs more than their whole step.
-  const int team = n >= 256 ? threads_ : 1;
+  const int team = team_size_for(n);
   buffers_.resize(team);
   std::size_t team_size = 1;
   const auto& offsets = neighbours_.offsets();
@@ -204,12 +242,14 @@ void Simulation::compute_forces() {
   auto& history = neighbours_.history();
   const double dt = time_step_;
   const double t_now = time_;
+  const bool kick = half_dt > 0.0;
   // Only the EPSD rolling model reads the pair's rolling inertia; skip its divisions otherwise.
   const bool needs_rolling_inertia = std::holds_alternative<contact::rolling::EpsdRolling>(law_.rolling);
+  auto& clumps = clumps_;
 
 #pragma omp parallel num_threads(team)
   {
-#pragma omp single
+#pragma omp single nowait
     team_size = static_cast<std::size_t>(omp_get_num_threads());
     ThreadBuffer& buffer = buffers_[omp_get_thread_num()];
     buffer.force.assign(n, Vec3::Zero());
@@ -227,6 +267,7 @@ void Simulation::compute_forces() {
       // prove that writes to force[j] leave sphere i's fields alone.
       const Vec3 xi = s.position[i], vi = s.velocity[i], wi = s.angular_velocity[i];
       const double ri = s.radius[i], mi = s.mass[i];
+      const bool fixed_i = s.fixed[i];
       const material::MixedPair* pair_row = &table_.pair(s.material[i], 0);
       Vec3 force_i = Vec3::Zero(), torque_i = Vec3::Zero();
       for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k) {
@@ -247,10 +288,12 @@ void Simulation::compute_forces() {
         const Vec3 wj = s.angular_velocity[j];
         const Vec3 relative_velocity = vi - s.velocity[j] - (arm_i * wi + arm_j * wj).cross(normal);
         const double mj = s.mass[j];
+        // A fixed body is immovable, as a wall: the pair's effective mass is the other's.
+        const double effective_mass = fixed_i ? mj : s.fixed[j] ? mi : mi * mj / (mi + mj);
         double rolling_inertia = 0.0;
         if (needs_rolling_inertia) {
           const double rolling_i = rolling_inertia_of(mi, ri), rolling_j = rolling_inertia_of(mj, rj);
-          rolling_inertia = rolling_i * rolling_j / (rolling_i + rolling_j);
+          rolling_inertia = fixed_i ? rolling_j : s.fixed[j] ? rolling_i : rolling_i * rolling_j / (rolling_i + rolling_j);
         }
         const double effective_radius = ri * rj / reach;
         const contact::ContactInput in{overlap,
@@ -259,7 +302,7 @@ void Simulation::compute_forces() {
                                        relative_velocity,
                                        wi - wj,
                                        effective_radius,
-                                       mi * mj / (mi + mj),
+                                       effective_mass,
                                        ri,
                                        rj,
                                        rolling_inertia,
@@ -278,7 +321,9 @@ void Simulation::compute_forces() {
       torque[i] += torque_i;
     }
 
-#pragma omp for schedule(static)
+    // Sum the threads' forces, add the walls', and (in a step) give free spheres their second half
+    // kick at once, while their data is in cache.
+#pragma omp for schedule(static) nowait
     for (std::size_t i = 0; i < n; ++i) {
       Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
       for (std::size_t b = 0; b < team_size; ++b) {
@@ -286,7 +331,8 @@ void Simulation::compute_forces() {
         tq += buffers_[b].torque[i];
       }
       const double ri = s.radius[i];
-      for (std::uint32_t k = wall_candidate_offsets_[i]; k < wall_candidate_offsets_[i + 1]; ++k) {
+      const bool fixed_i = s.fixed[i];
+      for (std::uint32_t k = wall_candidate_offsets_[i]; k < wall_candidate_offsets_[i + 1] && !fixed_i; ++k) {
         const std::uint32_t w = wall_candidates_[k];
         const walls::Wall& wall = walls_[w];
         contact::ContactHistory& h = wall_history_[w][i];
@@ -329,6 +375,32 @@ void Simulation::compute_forces() {
       }
       s.force[i] = f;
       s.torque[i] = tq;
+      if (kick && s.body[i] < 0 && !fixed_i) {
+        s.velocity[i] += half_dt * ((1.0 / s.mass[i]) * f + gravity_);
+        s.angular_velocity[i] += (half_dt / s.inertia[i]) * tq;
+      }
+    }
+
+    // Clumps: total force and torque about the centre from their constituents, then their kick.
+    // (Every thread sees the same clump count, so all or none meet at the barrier.)
+    if (clumps.size() > 0) {
+#pragma omp barrier
+#pragma omp for schedule(static) nowait
+    for (std::size_t c = 0; c < clumps.size(); ++c) {
+      Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
+      for (std::uint32_t k = 0; k < clumps.sphere_count[c]; ++k) {
+        const std::size_t m = clumps.first_sphere[c] + k;
+        f += s.force[m];
+        tq += s.torque[m] + (s.position[m] - clumps.position[c]).cross(s.force[m]);
+      }
+      clumps.force[c] = f;
+      clumps.torque[c] = tq;
+      if (kick && !clumps.fixed[c]) {
+        clumps.velocity[c] += half_dt * (f / clumps.mass[c] + gravity_);
+        clumps.body_angular_momentum[c] += half_dt * (clumps.orientation[c].conjugate() * tq);
+        update_members_of(c);
+      }
+    }
     }
   }
 
@@ -342,16 +414,6 @@ void Simulation::compute_forces() {
       wall_force_[w] += b.wall_force[w];
       wall_torque_[w] += b.wall_torque[w];
     }
-  }
-  for (std::size_t c = 0; c < clumps_.size(); ++c) {
-    Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
-    for (std::uint32_t k = 0; k < clumps_.sphere_count[c]; ++k) {
-      const std::size_t m = clumps_.first_sphere[c] + k;
-      f += s.force[m];
-      tq += s.torque[m] + (s.position[m] - clumps_.position[c]).cross(s.force[m]);
-    }
-    clumps_.force[c] = f;
-    clumps_.torque[c] = tq;
   }
   forces_valid_ = true;
 }
@@ -487,6 +549,7 @@ std::size_t Simulation::remove_outside(const Box& box) {
     kept.mass.push_back(clumps_.mass[c]);
     kept.force.push_back(clumps_.force[c]);
     kept.torque.push_back(clumps_.torque[c]);
+    kept.fixed.push_back(clumps_.fixed[c]);
     kept.first_sphere.push_back(clumps_.first_sphere[c]);
     kept.sphere_count.push_back(clumps_.sphere_count[c]);
   }
@@ -512,7 +575,7 @@ std::size_t Simulation::remove_outside(const Box& box) {
 
 std::vector<std::uint8_t> Simulation::save_state() const {
   ByteWriter out;
-  out.put<std::uint32_t>(0x44454D31);  // "DEM1"
+  out.put<std::uint32_t>(0x44454D32);  // "DEM2"
   out.put(time_);
   out.put(step_count_);
   out.put(next_id_);
@@ -531,6 +594,7 @@ std::vector<std::uint8_t> Simulation::save_state() const {
   out.put_vector(s.material);
   out.put_vector(s.body);
   out.put_vector(s.id);
+  out.put_vector(s.fixed);
   out.put_vector(body_offset_);
   const auto& c = clumps_;
   out.put_vector(c.position);
@@ -543,6 +607,8 @@ std::vector<std::uint8_t> Simulation::save_state() const {
   out.put_vector(c.torque);
   out.put_vector(c.first_sphere);
   out.put_vector(c.sphere_count);
+  out.put_vector(c.fixed);
+  out.put(builds_since_sort_);
   out.put<std::uint64_t>(walls_.size());
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     out.put(walls_[w].translation);
@@ -563,7 +629,8 @@ std::vector<std::uint8_t> Simulation::save_state() const {
 
 void Simulation::load_state(const std::vector<std::uint8_t>& bytes) {
   ByteReader in(bytes);
-  if (in.get<std::uint32_t>() != 0x44454D31) throw std::invalid_argument("checkpoint: not a calbench DEM state");
+  if (in.get<std::uint32_t>() != 0x44454D32)
+    throw std::invalid_argument("checkpoint: not a calbench DEM state (or one written by an older version)");
   time_ = in.get<double>();
   step_count_ = in.get<std::uint64_t>();
   next_id_ = in.get<std::uint64_t>();
@@ -582,6 +649,7 @@ void Simulation::load_state(const std::vector<std::uint8_t>& bytes) {
   s.material = in.get_vector<int>();
   s.body = in.get_vector<int>();
   s.id = in.get_vector<std::uint64_t>();
+  s.fixed = in.get_vector<char>();
   body_offset_ = in.get_vector<Vec3>();
   auto& c = clumps_;
   c.position = in.get_vector<Vec3>();
@@ -594,6 +662,8 @@ void Simulation::load_state(const std::vector<std::uint8_t>& bytes) {
   c.torque = in.get_vector<Vec3>();
   c.first_sphere = in.get_vector<std::uint32_t>();
   c.sphere_count = in.get_vector<std::uint32_t>();
+  c.fixed = in.get_vector<char>();
+  builds_since_sort_ = in.get<std::uint64_t>();
   const auto wall_count = in.get<std::uint64_t>();
   if (wall_count != walls_.size())
     throw std::invalid_argument("checkpoint: the state has " + std::to_string(wall_count) +

@@ -27,6 +27,7 @@ struct ClumpStore {
   std::vector<double> mass;                    ///< [kg]
   std::vector<Vec3> force, torque;             ///< [N], [N m] about the centre, space axes
   std::vector<std::uint32_t> first_sphere, sphere_count;
+  std::vector<char> fixed;                     ///< 1: frozen in place (see Simulation::fix_clump)
   std::size_t size() const { return mass.size(); }
   Vec3 angular_velocity(std::size_t c) const {
     return orientation[c] * body_angular_momentum[c].cwiseQuotient(principal_inertia[c]);
@@ -66,6 +67,12 @@ class Simulation {
                         const Vec3& position, const Quaternion& orientation, const Vec3& velocity,
                         const Vec3& angular_velocity);
   std::size_t add_wall(const walls::Wall& wall);
+  /// Freezes a free sphere or a whole clump where it is (a paved base, a fixture): it takes no
+  /// kicks, keeps zero velocity and acts on others as an immovable body (a pair's effective mass is
+  /// the moving body's, as against a wall). Two fixed bodies do not interact; a fixed body feels no
+  /// walls. There is no unfixing: build a new Simulation for that.
+  void fix_sphere(std::size_t i);
+  void fix_clump(std::size_t c);
 
   /// Removes free spheres and whole clumps whose centre lies outside `box`; returns how many
   /// bodies were removed.
@@ -114,9 +121,13 @@ class Simulation {
   void load_state(const std::vector<std::uint8_t>& bytes);
 
  private:
-  void kick(double half_dt);
-  void drift(double dt);
+  /// Forces for the current state, rebuilding the lists first if `moved`; with half_dt > 0 also
+  /// the second half kick of a step, fused into the same pass.
+  void evaluate(bool moved, double half_dt);
+  void drift_clump(std::size_t c, double dt);
+  void update_members_of(std::size_t c);
   void update_clump_members();
+  int team_size_for(std::size_t spheres) const;
   bool walls_moved_beyond_skin() const;
   void sort_spatially();
   void build_wall_candidates();
@@ -144,6 +155,7 @@ class Simulation {
   std::uint64_t step_count_ = 0;
   bool forces_valid_ = false;
   bool spatial_sorting_ = false;
+  std::uint64_t builds_since_sort_ = 0;
 
   struct ThreadBuffer {
     std::vector<Vec3> force, torque;

@@ -63,7 +63,7 @@ struct CellGrid {
 }  // namespace
 
 void VerletList::build(const std::vector<Vec3>& position, const std::vector<double>& radius,
-                       const std::vector<int>& body, double skin, int threads) {
+                       const std::vector<int>& body, const std::vector<char>& fixed, double skin, int threads) {
   const std::size_t n = position.size();
   skin_ = skin;
   ++builds_;
@@ -74,7 +74,7 @@ void VerletList::build(const std::vector<Vec3>& position, const std::vector<doub
     const double max_radius = *std::max_element(radius.begin(), radius.end());
     const CellGrid grid(position, 2.0 * max_radius + skin);
     auto accept = [&](std::size_t i, std::uint32_t j) {
-      if (j <= i || (body[i] >= 0 && body[i] == body[j])) return false;
+      if (j <= i || (body[i] >= 0 && body[i] == body[j]) || (fixed[i] && fixed[j])) return false;
       const double reach = radius[i] + radius[j] + skin;
       return (position[i] - position[j]).squaredNorm() < reach * reach;
     };

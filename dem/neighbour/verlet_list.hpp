@@ -13,13 +13,20 @@ namespace calbench::dem::neighbour {
 
 class VerletList {
  public:
-  /// Rebuilds from positions and radii; pairs of spheres of the same body (>= 0) are left out.
-  /// `history` entries of pairs present before and after are kept, new pairs start at zero.
+  /// Rebuilds from positions and radii; pairs of spheres of the same body (>= 0) and pairs of two
+  /// fixed spheres are left out. `history` entries of pairs present before and after are kept,
+  /// new pairs start at zero.
   void build(const std::vector<Vec3>& position, const std::vector<double>& radius, const std::vector<int>& body,
-             double skin, int threads);
+             const std::vector<char>& fixed, double skin, int threads);
 
   /// True when some sphere moved more than skin/2 since the last build (or the count changed).
   bool needs_rebuild(const std::vector<Vec3>& position, int threads) const;
+  /// The same test for one sphere, for callers that fold it into their own loop over spheres;
+  /// `valid()` says whether the list was built for this many spheres at all.
+  bool moved_too_far(std::size_t i, const Vec3& position) const {
+    return (position - reference_[i]).squaredNorm() > 0.25 * skin_ * skin_;
+  }
+  bool valid(std::size_t sphere_count) const { return reference_.size() == sphere_count && sphere_count > 0; }
 
   /// Renumbers spheres (old index i becomes old_to_new[i], a permutation), keeping every listed
   /// pair and its history; rows are re-sorted so the list stays a valid half list.

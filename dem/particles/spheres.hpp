@@ -21,6 +21,7 @@ struct SphereStore {
   std::vector<int> material;           ///< index into the pair table
   std::vector<int> body;               ///< -1 free, else clump index
   std::vector<std::uint64_t> id;       ///< stable identity across deletions and reordering
+  std::vector<char> fixed;             ///< 1: frozen in place (a fixed sphere or a fixed clump's constituent)
 
   std::size_t size() const { return radius.size(); }
 
@@ -37,6 +38,7 @@ struct SphereStore {
     material.push_back(material_index);
     body.push_back(body_index);
     id.push_back(identity);
+    fixed.push_back(0);
     return size() - 1;
   }
 
@@ -47,7 +49,7 @@ struct SphereStore {
       for (std::size_t i = 0; i < copy.size(); ++i) field[old_to_new[i]] = copy[i];
     };
     apply(position), apply(velocity), apply(angular_velocity), apply(force), apply(torque);
-    apply(radius), apply(mass), apply(inertia), apply(material), apply(body), apply(id);
+    apply(radius), apply(mass), apply(inertia), apply(material), apply(body), apply(id), apply(fixed);
   }
 
   /// Keeps the spheres whose `keep[i]` is true, in order; returns old-to-new index (-1 removed).
@@ -68,6 +70,7 @@ struct SphereStore {
       material[out] = material[i];
       body[out] = body[i];
       id[out] = id[i];
+      fixed[out] = fixed[i];
       ++out;
     }
     for (auto* v : {&position, &velocity, &angular_velocity, &force, &torque}) v->resize(out);
@@ -75,6 +78,7 @@ struct SphereStore {
     material.resize(out);
     body.resize(out);
     id.resize(out);
+    fixed.resize(out);
     return map;
   }
 };
