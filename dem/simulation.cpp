@@ -332,16 +332,16 @@ void Simulation::evaluate(bool moved, double half_dt) {
       }
       const double ri = s.radius[i];
       const bool fixed_i = s.fixed[i];
-      for (std::uint32_t k = wall_candidate_offsets_[i]; k < wall_candidate_offsets_[i + 1] && !fixed_i; ++k) {
-        const std::uint32_t w = wall_candidates_[k];
+      const std::uint32_t row_end = wall_candidate_offsets_[i + 1];
+      for (std::uint32_t k = wall_candidate_offsets_[i]; k < row_end && !fixed_i;) {
+        const std::uint32_t w = wall_candidates_[k].wall;
         const walls::Wall& wall = walls_[w];
         contact::ContactHistory& h = wall_history_[w][i];
-        // One contact per wall: for a mesh the deepest triangle, so a sphere over a shared edge is
-        // not pushed twice and the wall's one history is advanced once per step.
+        // One contact per wall: for a mesh the deepest of the nearby triangles, so a sphere over a
+        // shared edge is not pushed twice and the wall's one history is advanced once per step.
         std::optional<walls::WallContact> deepest;
-        const int elements = walls::element_count(wall);
-        for (int e = 0; e < elements; ++e) {
-          const auto c = walls::closest_contact(wall, e, s.position[i], ri);
+        for (; k < row_end && wall_candidates_[k].wall == w; ++k) {
+          const auto c = walls::closest_contact(wall, static_cast<int>(wall_candidates_[k].element), s.position[i], ri);
           if (c && (!deepest || c->overlap > deepest->overlap)) deepest = c;
         }
         const bool touching = deepest.has_value();
@@ -478,24 +478,26 @@ void Simulation::build_wall_candidates() {
   // (and walls that will start rotating) are checked against every sphere.
   std::vector<char> always(walls_.size());
   for (std::size_t w = 0; w < walls_.size(); ++w) always[w] = !walls_[w].motion.angular_velocity.isZero(0.0);
-  std::vector<std::uint32_t> count(n, 0);
-  std::vector<std::uint32_t> flags(n * walls_.size(), 0);
-#pragma omp parallel for schedule(static) num_threads(threads_) if (n > 4096)
+  std::vector<std::vector<WallCandidate>> rows(n);
+#pragma omp parallel for schedule(dynamic, 256) num_threads(threads_) if (n > 4096)
   for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t w = 0; w < walls_.size(); ++w) {
-      bool near = always[w];
-      for (int e = 0, m = walls::element_count(walls_[w]); e < m && !near; ++e)
-        near = walls::closest_contact(walls_[w], e, s.position[i], s.radius[i], skin_).has_value();
-      flags[i * walls_.size() + w] = near;
-      count[i] += near;
-    }
-  }
-  wall_candidate_offsets_.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) wall_candidate_offsets_[i + 1] = wall_candidate_offsets_[i] + count[i];
-  wall_candidates_.resize(wall_candidate_offsets_[n]);
-  for (std::size_t i = 0, k = 0; i < n; ++i)
+    if (s.fixed[i]) continue;  // a fixed body feels no walls
     for (std::size_t w = 0; w < walls_.size(); ++w)
-      if (flags[i * walls_.size() + w]) wall_candidates_[k++] = static_cast<std::uint32_t>(w);
+      for (int e = 0, m = walls::element_count(walls_[w]); e < m; ++e)
+        if (always[w] || walls::closest_contact(walls_[w], e, s.position[i], s.radius[i], skin_))
+          rows[i].push_back({static_cast<std::uint32_t>(w), static_cast<std::uint32_t>(e)});
+  }
+  // A wall no longer near a sphere forgets their contact, so it starts afresh if they meet again.
+  for (std::size_t w = 0; w < walls_.size(); ++w)
+    for (std::size_t i = 0; i < n; ++i)
+      if (std::none_of(rows[i].begin(), rows[i].end(), [w](const WallCandidate& c) { return c.wall == w; }))
+        wall_history_[w][i].clear();
+  wall_candidate_offsets_.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    wall_candidate_offsets_[i + 1] = wall_candidate_offsets_[i] + static_cast<std::uint32_t>(rows[i].size());
+  wall_candidates_.clear();
+  wall_candidates_.reserve(wall_candidate_offsets_[n]);
+  for (const auto& row : rows) wall_candidates_.insert(wall_candidates_.end(), row.begin(), row.end());
   wall_candidates_valid_ = true;
 }
 
@@ -679,7 +681,7 @@ void Simulation::load_state(const std::vector<std::uint8_t>& bytes) {
   wall_contacts_ = in.get<std::size_t>();
   neighbours_.load(in);
   wall_candidate_offsets_ = in.get_vector<std::uint32_t>();
-  wall_candidates_ = in.get_vector<std::uint32_t>();
+  wall_candidates_ = in.get_vector<WallCandidate>();
   wall_translation_at_build_ = in.get_vector<Vec3>();
   wall_candidates_valid_ = in.get<bool>();
   if (!in.done()) throw std::invalid_argument("checkpoint: trailing bytes after the state");

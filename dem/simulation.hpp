@@ -143,7 +143,13 @@ class Simulation {
   neighbour::VerletList neighbours_;
   // Walls each sphere may touch before the next rebuild (CSR by sphere), found with the skin as
   // margin; a rotating wall is listed for every sphere. Poses at the build bound the wall travel.
-  std::vector<std::uint32_t> wall_candidate_offsets_{0}, wall_candidates_;
+  // Each candidate is one element (a mesh triangle; the whole wall for an analytic one), grouped by
+  // wall within a sphere's row, so a step tests only the triangles near the sphere.
+  struct WallCandidate {
+    std::uint32_t wall, element;
+  };
+  std::vector<std::uint32_t> wall_candidate_offsets_{0};
+  std::vector<WallCandidate> wall_candidates_;
   std::vector<Vec3> wall_translation_at_build_;
   bool wall_candidates_valid_ = false;
 

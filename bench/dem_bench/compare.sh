@@ -4,7 +4,8 @@
 #   bench/dem_bench/compare.sh CALBENCH_EXE [STEPS] [N...]      e.g. compare.sh build/release/bench/calbench 2000 5000 50000
 # Each row: calbench first (it decides when the bed is at rest), then LIGGGHTS with the same
 # time step, insertion height and number of settling steps. Threads: 1 and 2 (LIGGGHTS: mpirun -np 2).
-# THREADS (default "1 2") picks the rows; REPEAT (default 2) runs of each code alternate and the best of each is kept: on a shared
+# SETTLE_TIME (seconds of simulated time, default 0 = until at rest) fixes the untimed settling
+# between the phases, which keeps the N = 50,000 rows affordable; THREADS (default "1 2") picks the rows; REPEAT (default 2) runs of each code alternate and the best of each is kept: on a shared
 # machine the slowest runs measure the neighbours, not the code.
 set -euo pipefail
 # On a machine shared with other jobs, spinning OpenMP threads wait for descheduled partners at
@@ -28,7 +29,7 @@ for n in "${sizes[@]}"; do
   for threads in ${THREADS:-1 2}; do
     s_ours=0; b_ours=0; s_lig=0; b_lig=0
     for repeat in $(seq "${REPEAT:-2}"); do
-      json=$("$exe" dem bench --n "$n" --threads "$threads" --steps "$steps" --json)
+      json=$("$exe" dem bench --n "$n" --threads "$threads" --steps "$steps" --settle-time "${SETTLE_TIME:-0}" --json)
       read -r dt settled_at rss s b < <(python3 -c '
 import json,sys; d=json.loads(sys.stdin.read())
 print(d["time_step"], d["settled_at"], d["peak_rss_bytes_per_particle"], d["settle"]["particle_steps_per_s"], d["bed"]["particle_steps_per_s"])' <<<"$json")

@@ -55,6 +55,13 @@ void PairTable::set_pair(const std::string& a, const std::string& b, const PairP
   mixed_.clear();
 }
 
+void PairTable::scale_moduli(double factor) {
+  if (!(factor > 0.0 && factor <= 1.0))
+    throw std::invalid_argument("modulus scale " + std::to_string(factor) + ": expected 0 < factor <= 1 (a reduction)");
+  for (auto& m : materials_) m.youngs_modulus *= factor;
+  if (!mixed_.empty()) finalise();
+}
+
 void PairTable::finalise() {
   const std::size_t n = materials_.size();
   if (n == 0) throw std::invalid_argument("pair table: no material is defined");

@@ -70,6 +70,13 @@ class PairTable {
   void set_pair(const std::string& a, const std::string& b, const PairParameters& parameters);
   /// Computes the mixed values; throws std::invalid_argument naming a missing pair.
   void finalise();
+  /// The time-scale knob EDEM users know as "reduced shear modulus": every material's Young's
+  /// modulus (and with it, at fixed nu, its shear modulus) times `factor`, 0 < factor <= 1. The
+  /// Rayleigh step grows as factor^(-1/2); restitution and friction coefficients are kept, so what
+  /// changes is how soft contacts are (Hertz overlaps grow as factor^(-2/5) at a given impact speed,
+  /// as factor^(-2/3) under a given load). Call before the table is used (finalise() again after).
+  /// tests/dem/test_modulus_scale.cpp measures how far bulk results move.
+  void scale_moduli(double factor);
 
   int material_count() const { return static_cast<int>(materials_.size()); }
   const Material& material(int index) const { return materials_.at(index); }

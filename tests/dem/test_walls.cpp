@@ -47,3 +47,47 @@ TEST_CASE("A rotating plane turns the pose of its points about the rotation cent
   REQUIRE(c);
   CHECK(c->normal.z() == Approx(std::cos(M_PI / 4)).epsilon(1e-9));
 }
+
+TEST_CASE("A sphere sliding across a floor of 800 mesh triangles moves as on a plane", "[physics]") {
+  // The mesh's candidate triangles are found at list builds; crossing edges and leaving the skin
+  // of old triangles must neither lose the contact nor push twice.
+  material::PairParameters pair;
+  pair.restitution = 0.5;
+  pair.sliding_friction = 0.3;
+  pair.rolling_friction = 0.05;
+  auto run = [&](bool mesh) {
+    Simulation sim(test::table(pair), contact::ContactLaw{});
+    walls::Wall floor;
+    floor.material = 1;
+    if (mesh) {
+      walls::TriangleMesh m;
+      const int cells = 20;
+      const double size = 0.4, h = size / cells;
+      for (int y = 0; y <= cells; ++y)
+        for (int x = 0; x <= cells; ++x) m.vertices.push_back(Vec3(-0.2 + x * h, -0.2 + y * h, 0));
+      for (int y = 0; y < cells; ++y)
+        for (int x = 0; x < cells; ++x) {
+          const int a = y * (cells + 1) + x, b = a + 1, c = a + cells + 1, d = c + 1;
+          m.triangles.push_back({a, b, d});
+          m.triangles.push_back({a, d, c});
+        }
+      floor.shape = m;
+    } else {
+      floor.shape = walls::Plane{};
+    }
+    const auto w = sim.add_wall(floor);
+    const double r = 4e-3;
+    sim.add_sphere(Vec3(-0.15, -0.05, r - 1e-5), r, 0, Vec3(0.8, 0.3, 0));
+    sim.set_time_step(0.2 * sim.rayleigh_time());
+    sim.run(20000);
+    return std::pair{sim.spheres().position[0], sim.wall_force(w)};
+  };
+  const auto [on_plane, plane_force] = run(false);
+  const auto [on_mesh, mesh_force] = run(true);
+  INFO("plane " << on_plane.transpose() << "  mesh " << on_mesh.transpose());
+  CHECK((on_mesh - on_plane).norm() < 1e-9);
+  CHECK(on_plane.x() > 0.0);  // it did travel across many triangles
+  CHECK(on_plane.x() < 0.19);  // and stayed on the mesh
+  CHECK((mesh_force - plane_force).norm() < 1e-9 * plane_force.norm() + 1e-12);
+  CHECK(plane_force.z() < 0.0);  // the sphere presses on the floor
+}
