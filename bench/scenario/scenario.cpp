@@ -120,6 +120,14 @@ Scenario parse(const std::string& text, const std::string& source) {
     description << "pair " << names[0] << "-" << names[1] << ": e " << pair.restitution << ", mu_s "
                 << pair.sliding_friction << ", mu_r " << pair.rolling_friction << '\n';
   }
+  // EDEM's "reduced shear modulus": every modulus times this factor, for a larger time step.
+  if (const auto sim_table = root.optional_table("simulation")) {
+    const double scale = sim_table->number_in("modulus_scale", 1e-6, 1.0, 1.0);
+    if (scale != 1.0) {
+      table.scale_moduli(scale);
+      description << "moduli scaled by " << scale << " (reduced-modulus time-scale knob)\n";
+    }
+  }
   try {
     table.finalise();
   } catch (const std::invalid_argument& e) {
