@@ -115,27 +115,51 @@ bool footprints_overlap(const Footprint& p, const Footprint& q) {
   return true;
 }
 
-dem::walls::Wall cylinder_tube(const Setup& s, int steel) {
-  // Facets tangent to the circle at their middles, so the inner surface is never inside the radius.
-  dem::walls::TriangleMesh mesh;
-  const int n = s.cylinder_facets;
-  const double r = 0.5 * s.cylinder_diameter / std::cos(M_PI / n);
-  for (int level = 0; level < 2; ++level)
-    for (int k = 0; k < n; ++k) {
-      const double a = 2.0 * M_PI * k / n;
-      mesh.vertices.emplace_back(r * std::cos(a), r * std::sin(a), level * s.cylinder_height);
-    }
-  for (int k = 0; k < n; ++k) {
-    const int k1 = (k + 1) % n;
-    mesh.triangles.push_back({k, k1, n + k});
-    mesh.triangles.push_back({k1, n + k1, n + k});
-  }
+/// The cylinder while every stalk is inside it (filling, settling): the exact one-sided
+/// cylinder, one contact test per sphere.
+dem::walls::Wall cylinder_container(const Setup& s, int steel) {
+  dem::walls::Cylinder cylinder;
+  cylinder.radius = 0.5 * s.cylinder_diameter;
+  cylinder.axial_min = 0.0;
+  cylinder.axial_max = s.cylinder_height;
+  cylinder.particles_inside = true;
   dem::walls::Wall wall;
-  wall.shape = mesh;
+  wall.shape = cylinder;
   wall.material = steel;
   wall.motion.velocity = Vec3(0, 0, s.lift_speed);
   wall.motion.start_time = dem::walls::infinite;  // set when settling ends
   return wall;
+}
+
+/// The cylinder while it is lifted: stalks are then on both sides of it, and the one-sided
+/// cylinder of dem/walls would pull those outside it in, so it becomes two-sided triangle meshes
+/// (as the paper's imported Solidworks model). A sphere is tested against every triangle of a mesh
+/// it is near, so the tube is split into `cylinder_sectors` meshes of a few facets each; the price
+/// is that a sphere within ~sqrt(2 r overlap) (a fraction of a mm) of a seam touches both
+/// neighbours, a ridge along each seam. Facets are tangent to the circle at their middles.
+std::vector<dem::walls::Wall> cylinder_tube(const Setup& s, int steel) {
+  const int n = s.cylinder_facets, per = n / s.cylinder_sectors;
+  const double r = 0.5 * s.cylinder_diameter / std::cos(M_PI / n);
+  std::vector<dem::walls::Wall> walls;
+  for (int sector = 0; sector < s.cylinder_sectors; ++sector) {
+    dem::walls::TriangleMesh mesh;
+    for (int level = 0; level < 2; ++level)
+      for (int k = 0; k <= per; ++k) {
+        const double a = 2.0 * M_PI * (sector * per + k) / n;
+        mesh.vertices.emplace_back(r * std::cos(a), r * std::sin(a), level * s.cylinder_height);
+      }
+    for (int k = 0; k < per; ++k) {
+      const int top = per + 1;
+      mesh.triangles.push_back({k, k + 1, top + k});
+      mesh.triangles.push_back({k + 1, top + k + 1, top + k});
+    }
+    dem::walls::Wall wall;
+    wall.shape = mesh;
+    wall.material = steel;
+    wall.motion.velocity = Vec3(0, 0, s.lift_speed);
+    walls.push_back(wall);
+  }
+  return walls;
 }
 
 }  // namespace
@@ -169,6 +193,11 @@ Setup read_setup(const config::Table& c) {
   s.cylinder_diameter = a.number_in("cylinder_diameter", 0.01, 2.0);
   s.cylinder_height = a.number_in("cylinder_height", 0.01, 5.0);
   s.cylinder_facets = integer_in(a, "cylinder_facets", 8, 4096);
+  s.cylinder_sectors = integer_in(a, "cylinder_sectors", 1, s.cylinder_facets);
+  if (s.cylinder_facets % s.cylinder_sectors != 0)
+    throw std::invalid_argument(a.where("cylinder_sectors") + ": key 'apparatus.cylinder_sectors': expected a divisor "
+                                "of apparatus.cylinder_facets (" + std::to_string(s.cylinder_facets) + "), got " +
+                                std::to_string(s.cylinder_sectors));
   s.lift_speed = a.number_in("lift_speed", 1e-4, 10.0);
   s.chassis = a.choice("chassis", {"paved", "none"}, "paved");
   s.chassis_diameter = a.number_in("chassis_diameter", s.cylinder_diameter, 20.0);
@@ -183,6 +212,7 @@ Setup read_setup(const config::Table& c) {
   s.rest_speed = p.number_in("rest_speed", 0.0, 10.0);
   s.rest_ends_phases = p.boolean("rest_ends_phases", true);
   s.sample_interval = p.number_in("sample_interval", 1e-5, 10.0);
+  s.skin = p.number_in("skin", 1e-5, 0.05);
   if (s.total_time < s.settle_time)
     throw std::invalid_argument(p.where("total_time") + ": key 'procedure.total_time': expected at least "
                                 "procedure.settle_time (" + std::to_string(s.settle_time) + " s), got " +
@@ -236,7 +266,7 @@ SimulationOutcome simulate(const Setup& setup, std::uint64_t seed, int threads,
   plate.shape = dem::walls::Plane{};
   plate.material = steel;
   sim.add_wall(plate);
-  const std::size_t tube = sim.add_wall(cylinder_tube(setup, steel));
+  const std::size_t tube = sim.add_wall(cylinder_container(setup, steel));
 
   const StalkFactory factory(setup.stalk_template, setup.level);
   out.spheres_per_stalk_max = factory.unit().shape.radii.size();
@@ -244,18 +274,12 @@ SimulationOutcome simulate(const Setup& setup, std::uint64_t seed, int threads,
   std::mt19937_64 rng(seed);
 
   // The chassis (Figure 5a): stalks lying flat at random yaw on the steel plate, placed one by one
-  // where their footprints overlap none before them, then held fixed. Fixed here means: a mass and
-  // inertia 1e12 times their own (so a contact's effective mass is the moving stalk's, as against
-  // a wall) and their pose and velocity restored after every step.
-  // TODO(frozen bodies): use the DEM core's frozen bodies once they exist.
+  // where their footprints overlap none before them (random sequential adsorption), then frozen
+  // (dem: fix_clump), so the pile's lowest stalks meet stalks, as in the paper.
   const double chassis_radius = 0.5 * setup.chassis_diameter;
   std::vector<Footprint> footprints;
   double footprint_area = 0.0;
-  struct Fixed {
-    Vec3 position;
-    Quaternion orientation;
-  };
-  std::vector<Fixed> fixed;
+  std::size_t fixed_clumps = 0;
   double chassis_top_sum = 0.0;
   if (setup.chassis == "paved") {
     std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -282,37 +306,15 @@ SimulationOutcome simulate(const Setup& setup, std::uint64_t seed, int threads,
         high = std::max(high, z + body.shape.radii[k]);
       }
       const Vec3 position(f.x, f.y, -low);
-      dem::clump::MassProperties heavy = body.mass;
-      heavy.mass *= 1e12;
-      heavy.inertia *= 1e12;
-      heavy.principal_moments *= 1e12;
-      sim.add_clump(body.shape, heavy, stalk, position, q, Vec3::Zero(), Vec3::Zero());
-      fixed.push_back({sim.clumps().position.back(), sim.clumps().orientation.back()});
+      sim.fix_clump(sim.add_clump(body.shape, body.mass, stalk, position, q, Vec3::Zero(), Vec3::Zero()));
+      ++fixed_clumps;
       chassis_top_sum += high - low;
     }
   }
-  out.chassis_stalks = fixed.size();
+  out.chassis_stalks = fixed_clumps;
   out.chassis_spheres = sim.spheres().size();
   out.chassis_coverage = footprint_area / (M_PI * chassis_radius * chassis_radius);
-  out.chassis_top = fixed.empty() ? 0.0 : chassis_top_sum / static_cast<double>(fixed.size());
-  const std::vector<Vec3> fixed_sphere_positions(sim.spheres().position.begin(),
-                                                 sim.spheres().position.begin() + static_cast<long>(out.chassis_spheres));
-  auto hold_chassis = [&] {
-    auto& clumps = sim.clumps();
-    for (std::size_t c = 0; c < fixed.size(); ++c) {
-      clumps.position[c] = fixed[c].position;
-      clumps.orientation[c] = fixed[c].orientation;
-      clumps.velocity[c] = Vec3::Zero();
-      clumps.body_angular_momentum[c] = Vec3::Zero();
-    }
-    auto& spheres = sim.spheres();
-    for (std::size_t i = 0; i < out.chassis_spheres; ++i) {
-      spheres.position[i] = fixed_sphere_positions[i];
-      spheres.velocity[i] = Vec3::Zero();
-      spheres.angular_velocity[i] = Vec3::Zero();
-    }
-  };
-
+  out.chassis_top = fixed_clumps == 0 ? 0.0 : chassis_top_sum / static_cast<double>(fixed_clumps);
   // Time step: a fraction of the Rayleigh time of the smallest sphere any stalk can have.
   const double smallest_radius = *std::min_element(factory.unit().shape.radii.begin(), factory.unit().shape.radii.end()) *
                                  law_size.min_factor;
@@ -320,8 +322,8 @@ SimulationOutcome simulate(const Setup& setup, std::uint64_t seed, int threads,
                                                     setup.stalk.poisson_ratio);
   out.time_step = setup.time_step_fraction * out.rayleigh_time;
   sim.set_time_step(out.time_step);
+  sim.set_skin(setup.skin);
 
-  const std::size_t fixed_clumps = fixed.size();
   auto free_kinetic = [&](double& energy, double& mass) {
     energy = mass = 0.0;
     const auto& clumps = sim.clumps();
@@ -372,6 +374,7 @@ SimulationOutcome simulate(const Setup& setup, std::uint64_t seed, int threads,
   const dem::Box keep{Vec3(-chassis_radius, -chassis_radius, -0.05),
                       Vec3(chassis_radius, chassis_radius, setup.cylinder_height + 1.0)};
   std::string phase = "fill";
+  std::vector<std::size_t> tube_sectors;
   double next_sample = 0.0;
   const double total = setup.total_time;
   while (true) {
@@ -387,7 +390,7 @@ SimulationOutcome simulate(const Setup& setup, std::uint64_t seed, int threads,
       double energy, mass;
       free_kinetic(energy, mass);
       const double rms = mass > 0 ? std::sqrt(2.0 * energy / mass) : 0.0;
-      const double lift = sim.walls()[tube].translation.z();
+      const double lift = tube_sectors.empty() ? 0.0 : sim.walls()[tube_sectors.front()].translation.z();
       out.series.push_back({t, phase, sim.clumps().size() - fixed_clumps, energy, rms, lift});
       out.final_rms_speed = rms;
       const bool at_rest = rms < setup.rest_speed;
@@ -398,7 +401,13 @@ SimulationOutcome simulate(const Setup& setup, std::uint64_t seed, int threads,
         if (t >= setup.settle_time - 1e-12 || settled) {
           phase = "lift";
           out.settle_end = t;
-          sim.walls()[tube].motion.start_time = t;
+          // The container is parked far above (a wall cannot be removed) and the tube takes its place.
+          sim.walls()[tube].translation = Vec3(0, 0, 1e3);
+          tube_sectors.clear();
+          for (auto wall : cylinder_tube(setup, steel)) {
+            wall.motion.start_time = t;
+            tube_sectors.push_back(sim.add_wall(wall));
+          }
         }
       } else if (phase == "lift") {
         if (lift > highest_free_top()) {
@@ -414,11 +423,11 @@ SimulationOutcome simulate(const Setup& setup, std::uint64_t seed, int threads,
                                 std::to_string(rms).substr(0, 6) + " m/s");
     }
     sim.step();
-    hold_chassis();
   }
   if (!setup.rest_ends_phases) out.at_rest = out.cleared_time >= 0 && out.final_rms_speed < setup.rest_speed;
   out.end_time = sim.time();
   out.steps = sim.step_count();
+  out.neighbour_list_builds = sim.neighbour_list_builds();
   const auto& s = sim.spheres();
   for (std::size_t i = 0; i < s.size(); ++i)
     out.spheres.push_back(

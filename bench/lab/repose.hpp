@@ -36,14 +36,14 @@ struct Setup {
   int count = 0;
   // apparatus
   double cylinder_diameter = 0.1, cylinder_height = 0.2, lift_speed = 0.05;
-  int cylinder_facets = 96;
+  int cylinder_facets = 96, cylinder_sectors = 12;
   std::string chassis = "paved";
   double chassis_diameter = 0.34;
   int chassis_attempts = 40000;
   // procedure
   double time_step_fraction = 0.2, settle_time = 1.8, total_time = 5.0;
   double insertion_interval = 0.1, insertion_depth = 0.08;
-  double rest_speed = 0.005, sample_interval = 0.01;
+  double rest_speed = 0.005, sample_interval = 0.01, skin = 0.0015;
   bool rest_ends_phases = true;
   // observation
   std::vector<std::string> views;
@@ -89,6 +89,7 @@ struct SimulationOutcome {
   bool at_rest = false;              ///< ended by the rest criterion (not by total_time)
   double final_rms_speed = 0.0;      ///< [m/s]
   std::uint64_t steps = 0;
+  std::size_t neighbour_list_builds = 0;
   double wall_seconds = 0.0;
 };
 

@@ -183,6 +183,7 @@ LabResult run(const config::Table& config, RunContext& ctx) {
          {"at_rest", outcome.at_rest},
          {"final_rms_speed_m_per_s", outcome.final_rms_speed},
          {"steps", outcome.steps},
+         {"neighbour_list_builds", outcome.neighbour_list_builds},
          {"simulation_wall_seconds", outcome.wall_seconds}});
   }
 

@@ -104,17 +104,19 @@ TEST_CASE("A rendered cone seen along +X and +Y measures its own angle through t
 TEST_CASE("calbench run repose --quick --json makes a pile with a physically possible angle and both views",
           "[cli]") {
   calbench::test::TemporaryFolder out;
-  const auto r = calbench::test::run_calbench("run repose --quick --json --threads 2 --out \"" + out.path.string() + "\"");
+  const auto r = calbench::test::run_calbench("run repose --quick --json --threads 1 --out \"" + out.path.string() + "\"");
   INFO(r.err);
   REQUIRE(r.status == 0);
   const auto j = nlohmann::json::parse(r.out);
   CHECK(j["test"] == "repose");
   CHECK(j["unit"] == "deg");
   REQUIRE(j["samples"].size() == 2);
-  // A pile of frictional stalks with rolling resistance stands between 15 and 40 deg; frictionless
-  // or exploding stalks would spread flat (a few degrees) or fail the image pipeline.
+  // A pile of frictional stalks with rolling resistance stands between 15 and 50 deg (the quick
+  // pile of 300 stalks is small and steep, 33-40 deg); frictionless or exploding stalks would spread
+  // flat (a few degrees) or fail the image pipeline; stalks that never left the cylinder would stand
+  // as a column (near 90 deg, or the pile would touch the frame top).
   CHECK(j["mean"].get<double>() > 15.0);
-  CHECK(j["mean"].get<double>() < 40.0);
+  CHECK(j["mean"].get<double>() < 50.0);
   const auto& rep = j["details"]["repeats"][0];
   for (const auto& v : rep["views"]) {
     CHECK(v["left"]["r2"].get<double>() > 0.8);
@@ -132,4 +134,20 @@ TEST_CASE("calbench run repose --quick --json makes a pile with a physically pos
   CHECK(rep["cylinder_cleared_s"].get<double>() > rep["settle_end_s"].get<double>());
   CHECK(j["details"]["paper"]["physical"]["mean_deg"].get<double>() == Approx(26.45));
   CHECK(j["details"]["paper"]["edem_verification_deg"].size() == 5);
+}
+
+TEST_CASE("A higher stalk-stalk rolling friction makes a steeper pile at quick fidelity", "[slow]") {
+  // Table 3 of the paper: X3 from 0.07 to 0.23 raises the angle from 23.7 to 31.5 deg; the ends of
+  // a wider range are compared here, so one pile's scatter (a few degrees) cannot reverse them.
+  auto angle = [](double rolling) {
+    calbench::test::TemporaryFolder out;
+    const auto r = calbench::test::run_calbench("run repose --quick --json --threads 1 --set contact.stalk_stalk.rolling_friction=" +
+                                                std::to_string(rolling) + " --out \"" + out.path.string() + "\"");
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    return nlohmann::json::parse(r.out)["mean"].get<double>();
+  };
+  const double low = angle(0.02), high = angle(0.30);
+  INFO("rolling friction 0.02: " << low << " deg, 0.30: " << high << " deg");
+  CHECK(high > low + 2.0);
 }
