@@ -8,8 +8,11 @@
 // darkness pulls the centroid to the shadowed side, whereas the silhouette of a centrally symmetric
 // body (a cylinder, a sphere, the stalk clumps) is centrally symmetric about the projection of its
 // centre in an orthographic view, whatever its orientation. So the silhouette centroid is the
-// projected centre of mass, up to the pixel quantisation of the edge (a few hundredths of a pixel
-// for an object tens of pixels across) and any asymmetry of the real body.
+// projected centre of mass, up to the pixel quantisation of the edge (sd about 0.05 px for a disc
+// 25 px across, less for larger objects) and any asymmetry of the real body. Shading still enters
+// through the antialiased edge: the lit side's edge pixels are lighter, so a threshold between
+// particle and backdrop erodes that side and the centroid moves 0.1-0.2 px towards the shadow
+// (tests/imaging/test_track.cpp), nearly the same in every frame, so velocities hardly see it.
 #include <opencv2/core.hpp>
 
 #include "imaging/preprocess.hpp"
