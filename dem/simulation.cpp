@@ -104,6 +104,13 @@ std::size_t Simulation::add_wall(const walls::Wall& wall) {
   return walls_.size() - 1;
 }
 
+std::size_t Simulation::add_bond(std::size_t i, std::size_t j, const bond::BondParameters& parameters) {
+  const std::size_t k = bonds_.add(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j), parameters, spheres_);
+  neighbours_.invalidate();  // the next build leaves the bonded pair out
+  forces_valid_ = false;
+  return k;
+}
+
 std::size_t Simulation::body_count() const {
   std::size_t free = 0;
   for (int b : spheres_.body) free += b < 0;
@@ -192,7 +199,8 @@ void Simulation::compute_forces() {
   if (n > 0 && skin_ < 0) skin_ = 0.1 * *std::max_element(s.radius.begin(), s.radius.end());
   if (!wall_candidates_valid_ || neighbours_.needs_rebuild(s.position, threads_) || walls_moved_beyond_skin()) {
     if (spatial_sorting_ && clumps_.size() == 0 && n > 1) sort_spatially();
-    neighbours_.build(s.position, s.radius, s.body, skin_, threads_);
+    neighbours_.build(s.position, s.radius, s.body, skin_, threads_,
+                      bonds_.empty() ? nullptr : &bonds_.excluded_pairs(n));
     build_wall_candidates();
   }
   // Small systems run on one thread: a parallel region costs more than their whole step.
@@ -343,6 +351,8 @@ void Simulation::compute_forces() {
       wall_torque_[w] += b.wall_torque[w];
     }
   }
+  // A bond that breaks leaves its pair to the contact law from the next step on.
+  if (!bonds_.empty() && bonds_.add_forces(s, dt) > 0) neighbours_.invalidate();
   for (std::size_t c = 0; c < clumps_.size(); ++c) {
     Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
     for (std::uint32_t k = 0; k < clumps_.sphere_count[c]; ++k) {
@@ -398,6 +408,7 @@ void Simulation::sort_spatially() {
     h = std::move(moved);
   }
   neighbours_.permute(old_to_new);
+  bonds_.permute(old_to_new);
 }
 
 bool Simulation::walls_moved_beyond_skin() const {
@@ -505,6 +516,7 @@ std::size_t Simulation::remove_outside(const Box& box) {
     h = std::move(kept_history);
   }
   neighbours_.remap(map);
+  bonds_.remap(map);
   neighbours_.invalidate();  // rebuild (and the wall candidates with it) on the next evaluation
   forces_valid_ = false;
   return removed;
@@ -512,7 +524,7 @@ std::size_t Simulation::remove_outside(const Box& box) {
 
 std::vector<std::uint8_t> Simulation::save_state() const {
   ByteWriter out;
-  out.put<std::uint32_t>(0x44454D31);  // "DEM1"
+  out.put<std::uint32_t>(0x44454D32);  // "DEM2": DEM1 and bonds
   out.put(time_);
   out.put(step_count_);
   out.put(next_id_);
@@ -553,6 +565,7 @@ std::vector<std::uint8_t> Simulation::save_state() const {
   out.put_vector(wall_torque_);
   out.put(pair_contacts_);
   out.put(wall_contacts_);
+  bonds_.save(out);
   neighbours_.save(out);
   out.put_vector(wall_candidate_offsets_);
   out.put_vector(wall_candidates_);
@@ -563,7 +576,7 @@ std::vector<std::uint8_t> Simulation::save_state() const {
 
 void Simulation::load_state(const std::vector<std::uint8_t>& bytes) {
   ByteReader in(bytes);
-  if (in.get<std::uint32_t>() != 0x44454D31) throw std::invalid_argument("checkpoint: not a calbench DEM state");
+  if (in.get<std::uint32_t>() != 0x44454D32) throw std::invalid_argument("checkpoint: not a calbench DEM state");
   time_ = in.get<double>();
   step_count_ = in.get<std::uint64_t>();
   next_id_ = in.get<std::uint64_t>();
@@ -607,6 +620,7 @@ void Simulation::load_state(const std::vector<std::uint8_t>& bytes) {
   wall_torque_ = in.get_vector<Vec3>();
   pair_contacts_ = in.get<std::size_t>();
   wall_contacts_ = in.get<std::size_t>();
+  bonds_.load(in);
   neighbours_.load(in);
   wall_candidate_offsets_ = in.get_vector<std::uint32_t>();
   wall_candidates_ = in.get_vector<std::uint32_t>();

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "dem/bond/bond_store.hpp"
 #include "dem/clump/mass_properties.hpp"
 #include "dem/contact/contact_law.hpp"
 #include "dem/material/material.hpp"
@@ -66,6 +67,11 @@ class Simulation {
                         const Vec3& position, const Quaternion& orientation, const Vec3& velocity,
                         const Vec3& angular_velocity);
   std::size_t add_wall(const walls::Wall& wall);
+  /// Joins free spheres i and j with a parallel bond (dem/bond/parallel_bond.hpp), unloaded at
+  /// their current positions; while it is intact the pair feels the bond instead of the contact
+  /// law. Indices are those of now (spatial sorting renumbers the bonds with the spheres).
+  /// Returns the bond's index in bonds().
+  std::size_t add_bond(std::size_t i, std::size_t j, const bond::BondParameters& parameters);
 
   /// Removes free spheres and whole clumps whose centre lies outside `box`; returns how many
   /// bodies were removed.
@@ -106,6 +112,9 @@ class Simulation {
   /// Mean number of sphere-sphere contacts per sphere, 2 C / N.
   double coordination_number() const;
   std::size_t neighbour_list_builds() const { return neighbours_.builds(); }
+  const bond::BondStore& bonds() const { return bonds_; }
+  std::size_t bond_count() const { return bonds_.intact_count(); }         ///< intact bonds
+  std::size_t broken_bond_count() const { return bonds_.broken_count(); }
 
   /// The whole dynamic state (bodies, walls' poses, contact histories, neighbour list, forces)
   /// as bytes; load_state() on a Simulation built with the same table, law and walls continues
@@ -130,6 +139,7 @@ class Simulation {
   std::vector<walls::Wall> walls_;
   std::vector<std::vector<contact::ContactHistory>> wall_history_;  // [wall][sphere]
   neighbour::VerletList neighbours_;
+  bond::BondStore bonds_;
   // Walls each sphere may touch before the next rebuild (CSR by sphere), found with the skin as
   // margin; a rotating wall is listed for every sphere. Poses at the build bound the wall travel.
   std::vector<std::uint32_t> wall_candidate_offsets_{0}, wall_candidates_;

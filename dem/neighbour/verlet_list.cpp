@@ -62,8 +62,13 @@ struct CellGrid {
 
 }  // namespace
 
+bool ExcludedPairs::contains(std::size_t i, std::uint32_t j) const {
+  if (i + 1 >= offsets.size()) return false;
+  return std::binary_search(partners.begin() + offsets[i], partners.begin() + offsets[i + 1], j);
+}
+
 void VerletList::build(const std::vector<Vec3>& position, const std::vector<double>& radius,
-                       const std::vector<int>& body, double skin, int threads) {
+                       const std::vector<int>& body, double skin, int threads, const ExcludedPairs* excluded) {
   const std::size_t n = position.size();
   skin_ = skin;
   ++builds_;
@@ -76,7 +81,8 @@ void VerletList::build(const std::vector<Vec3>& position, const std::vector<doub
     auto accept = [&](std::size_t i, std::uint32_t j) {
       if (j <= i || (body[i] >= 0 && body[i] == body[j])) return false;
       const double reach = radius[i] + radius[j] + skin;
-      return (position[i] - position[j]).squaredNorm() < reach * reach;
+      if (!((position[i] - position[j]).squaredNorm() < reach * reach)) return false;
+      return !(excluded && excluded->contains(i, j));
     };
     std::vector<std::uint32_t> count(n, 0);
 #pragma omp parallel for schedule(static) num_threads(threads) if (n > 4096)

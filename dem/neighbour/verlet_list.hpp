@@ -11,12 +11,20 @@
 
 namespace calbench::dem::neighbour {
 
+/// Pairs to leave out of the list besides those of one body (the intact bonds, whose force
+/// replaces the contact law): row i of the CSR holds the partners j > i, ascending.
+struct ExcludedPairs {
+  std::vector<std::uint32_t> offsets{0}, partners;
+  bool contains(std::size_t i, std::uint32_t j) const;  ///< i < j
+};
+
 class VerletList {
  public:
-  /// Rebuilds from positions and radii; pairs of spheres of the same body (>= 0) are left out.
-  /// `history` entries of pairs present before and after are kept, new pairs start at zero.
+  /// Rebuilds from positions and radii; pairs of spheres of the same body (>= 0) are left out,
+  /// and so are the `excluded` pairs if given. `history` entries of pairs present before and
+  /// after are kept, new pairs start at zero.
   void build(const std::vector<Vec3>& position, const std::vector<double>& radius, const std::vector<int>& body,
-             double skin, int threads);
+             double skin, int threads, const ExcludedPairs* excluded = nullptr);
 
   /// True when some sphere moved more than skin/2 since the last build (or the count changed).
   bool needs_rebuild(const std::vector<Vec3>& position, int threads) const;
