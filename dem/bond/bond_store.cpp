@@ -174,36 +174,56 @@ const neighbour::ExcludedPairs& BondStore::excluded_pairs(std::size_t sphere_cou
   return excluded_;
 }
 
-double BondStore::highest_frequency_estimate(const particles::SphereStore& s) const {
-  // Row sums of |M^-1/2 K M^-1/2| per sphere and kind of motion; a bond's shear spring also
-  // turns the spheres through its arm, which the rotational rows include.
+double BondStore::row_sum_bound(const particles::SphereStore& s, bool damping) const {
+  // Row sums of |M^-1/2 K M^-1/2| (or of the dampers' C) per sphere and kind of motion. Each bond
+  // couples the translation and rotation of both spheres: its axial and shear springs act at the
+  // bond point, whose arms turn the spheres, and its twisting and bending springs turn them.
   const std::size_t n = s.size();
   std::vector<double> translation(n, 0.0), rotation(n, 0.0);
   for (std::size_t k = 0; k < size(); ++k) {
     if (!intact_[k]) continue;
     const std::uint32_t i = first_[k], j = second_[k];
     const BondParameters& p = parameter_sets_[parameter_index_[k]];
+    if (damping && p.damping_ratio == 0.0) continue;
     const BondSection section = bond_section(radius_[k]);
-    const double spring = std::max(p.normal_stiffness, p.shear_stiffness) * section.area;
     const double arm_i = arm_of_first(length_[k], s.radius[i], s.radius[j]), arm_j = length_[k] - arm_i;
-    const double turn = std::max(p.normal_stiffness * section.bending_inertia, p.shear_stiffness * section.polar_inertia);
-    const double coupling = 1.0 / std::sqrt(s.mass[i] * s.mass[j]);
-    translation[i] += spring * (1.0 / s.mass[i] + coupling) + p.shear_stiffness * section.area *
-                                                                   (arm_i / std::sqrt(s.mass[i] * s.inertia[i]) +
-                                                                    arm_j / std::sqrt(s.mass[i] * s.inertia[j]));
-    translation[j] += spring * (1.0 / s.mass[j] + coupling) + p.shear_stiffness * section.area *
-                                                                   (arm_j / std::sqrt(s.mass[j] * s.inertia[j]) +
-                                                                    arm_i / std::sqrt(s.mass[j] * s.inertia[i]));
-    const double ks_area = p.shear_stiffness * section.area;
-    const double spin_coupling = 1.0 / std::sqrt(s.inertia[i] * s.inertia[j]);
-    rotation[i] += (turn + ks_area * arm_i * arm_i) / s.inertia[i] + (turn + ks_area * arm_i * arm_j) * spin_coupling +
-                   ks_area * arm_i * (1.0 / std::sqrt(s.inertia[i] * s.mass[i]) + 1.0 / std::sqrt(s.inertia[i] * s.mass[j]));
-    rotation[j] += (turn + ks_area * arm_j * arm_j) / s.inertia[j] + (turn + ks_area * arm_i * arm_j) * spin_coupling +
-                   ks_area * arm_j * (1.0 / std::sqrt(s.inertia[j] * s.mass[j]) + 1.0 / std::sqrt(s.inertia[j] * s.mass[i]));
+    double axial = p.normal_stiffness * section.area, shear = p.shear_stiffness * section.area;
+    double turn = std::max(p.normal_stiffness * section.bending_inertia, p.shear_stiffness * section.polar_inertia);
+    if (damping) {
+      const double mass = s.mass[i] * s.mass[j] / (s.mass[i] + s.mass[j]);
+      const double inertia = s.inertia[i] * s.inertia[j] / (s.inertia[i] + s.inertia[j]);
+      axial = bond_damping_coefficient(p.damping_ratio, axial, mass);
+      shear = bond_damping_coefficient(p.damping_ratio, shear, mass);
+      turn = bond_damping_coefficient(p.damping_ratio, turn, inertia);
+    }
+    const double spring = std::max(axial, shear);
+    const double arm[2] = {arm_i, arm_j};
+    const std::uint32_t sphere[2] = {i, j};
+    for (int a = 0; a < 2; ++a) {
+      const std::uint32_t me = sphere[a], other = sphere[1 - a];
+      const double m = s.mass[me], mo = s.mass[other], in = s.inertia[me], io = s.inertia[other];
+      translation[me] += spring * (1.0 / m + 1.0 / std::sqrt(m * mo)) +
+                         shear * (arm[a] / std::sqrt(m * in) + arm[1 - a] / std::sqrt(m * io));
+      rotation[me] += (turn + shear * arm[a] * arm[a]) / in + (turn + shear * arm[a] * arm[1 - a]) / std::sqrt(in * io) +
+                      shear * arm[a] * (1.0 / std::sqrt(in * m) + 1.0 / std::sqrt(in * mo));
+    }
   }
   double highest = 0.0;
   for (std::size_t i = 0; i < n; ++i) highest = std::max({highest, translation[i], rotation[i]});
-  return std::sqrt(highest);
+  return highest;
+}
+
+double BondStore::highest_frequency_estimate(const particles::SphereStore& s) const {
+  return std::sqrt(row_sum_bound(s, false));
+}
+
+double BondStore::highest_damping_rate_estimate(const particles::SphereStore& s) const {
+  return row_sum_bound(s, true);
+}
+
+double BondStore::stable_time_step(const particles::SphereStore& s) const {
+  const double rate = highest_frequency_estimate(s) + highest_damping_rate_estimate(s);
+  return rate > 0.0 ? 2.0 / rate : INFINITY;
 }
 
 void BondStore::permute(const std::vector<std::uint32_t>& old_to_new) {

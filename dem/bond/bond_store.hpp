@@ -63,6 +63,14 @@ class BondStore {
   /// block as a scalar; dampers left out. Velocity Verlet is stable below dt = 2 / omega_max;
   /// 0 without bonds.
   double highest_frequency_estimate(const particles::SphereStore& spheres) const;
+  /// The same estimate of the highest decay rate gamma = c / m of the bond dampers [1/s]; 0
+  /// without damping. Dampers add up over a sphere's bonds: with ten to forty bonds per sphere
+  /// (the paper-level stalk) gamma exceeds omega for damping ratios above about 0.2.
+  double highest_damping_rate_estimate(const particles::SphereStore& spheres) const;
+  /// A time step below which velocity Verlet is stable on the bond network, 2 / (omega + gamma)
+  /// (it is 2 / omega undamped and tends to 2 / gamma, the explicit damper's limit, when the
+  /// damping dominates); infinite without bonds. Take a fraction of it (a quarter, say).
+  double stable_time_step(const particles::SphereStore& spheres) const;
 
   /// Spheres were renumbered: old index i is now old_to_new[i] (a permutation).
   void permute(const std::vector<std::uint32_t>& old_to_new);
@@ -73,6 +81,8 @@ class BondStore {
   void load(ByteReader& in);
 
  private:
+  double row_sum_bound(const particles::SphereStore& spheres, bool damping) const;
+
   std::vector<std::uint32_t> first_, second_;
   std::vector<std::uint32_t> parameter_index_;
   std::vector<BondParameters> parameter_sets_;

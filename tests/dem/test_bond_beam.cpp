@@ -46,8 +46,7 @@ Measured tip_stiffness(int bonds, const Vec3& displacement) {
   const std::size_t tip = bonds;
   s.mass[0] = s.inertia[0] = huge;
   s.mass[tip] = huge;
-  const double omega = sim.bonds().highest_frequency_estimate(s);
-  sim.set_time_step(0.5 / omega);  // a quarter of the stability limit 2 / omega
+  sim.set_time_step(0.25 * sim.bonds().stable_time_step(s));
 
   // The beam's first bending period, from the continuum: T = 2 pi / (1.875^2 sqrt(E I / (mu L^4))).
   const double L = 2.0 * radius * bonds, I = M_PI * std::pow(radius, 4) / 4, mu = s.mass[1] / (2.0 * radius);

@@ -34,7 +34,7 @@ struct Bar {
     auto& s = sim.spheres();
     s.mass[0] = s.inertia[0] = huge;  // both ends held by the "machine"
     s.mass[bonds] = s.inertia[bonds] = huge;
-    sim.set_time_step(0.5 / sim.bonds().highest_frequency_estimate(s));
+    sim.set_time_step(0.25 * sim.bonds().stable_time_step(s));
   }
   double elongation() const { return sim.spheres().position[bonds].x() - 2.0 * radius * bonds; }
   double largest_stress() const {

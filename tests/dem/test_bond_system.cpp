@@ -53,7 +53,7 @@ Simulation stalk_on_floor(const std::string& level, const bond::BondParameters& 
   const auto made = bond::add_bonded_stalk(sim, p, 0, b, Vec3(0, 0, gap - lowest), side, Vec3(0, 0, -speed));
   if (body) *body = made;
   const double contact_step = 0.2 * sim.rayleigh_time() * std::sqrt(made.mass_scale);
-  sim.set_time_step(std::min(contact_step, 0.5 / sim.bonds().highest_frequency_estimate(sim.spheres())));
+  sim.set_time_step(std::min(contact_step, 0.25 * sim.bonds().stable_time_step(sim.spheres())));
   return sim;
 }
 
@@ -174,7 +174,7 @@ TEST_CASE("Removing spheres removes their bonds and renumbers the others", "[phy
   }
   sim.add_bond(0, 1, stalk_bond());
   sim.add_bond(2, 3, stalk_bond());
-  sim.set_time_step(0.5 / sim.bonds().highest_frequency_estimate(sim.spheres()));
+  sim.set_time_step(0.25 * sim.bonds().stable_time_step(sim.spheres()));
   sim.run(2);  // less than a quarter of the pair's period: the bonds are still stretching
   const double pull = sim.bonds().state(1).normal_force;
   REQUIRE(pull < 0.0);
