@@ -76,6 +76,7 @@ dem::particle::StalkTemplate parse_stalk_template(const std::string& text, const
     stalk.levels.push_back(std::move(level));
   }
   if (stalk.levels.empty()) throw std::invalid_argument(source + ": expected at least one [[level]] table");
+  root.ignore("bond");  // the bonded form's bond: read strictly by bench/lab/compression.cpp
   root.finish_all();
   return stalk;
 }
