@@ -47,7 +47,8 @@ struct CompressionTest {
   /// about 1e-4 of the work (100: 2e-5, at four times the cost).
   double loading_transits = 30.0;
   /// [1] of BondStore::stable_time_step (and at most 0.2 T_Rayleigh); that estimate is
-  /// conservative (the paper-level stalk runs stably undamped at 3.5 times it).
+  /// conservative (the calibrated paper-level stalk, damping 0.1, stayed stable for 5000 steps
+  /// from a random kick at 4.8 times the step this fraction gives).
   double time_step_fraction = 0.5;
   double fit_from = 0.5;            ///< [1] the slope is fitted from this fraction of the strain
   int records = 200;                ///< samples of the loading curve
