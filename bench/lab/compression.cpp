@@ -196,21 +196,24 @@ StiffnessCalibration calibrate_bond_stiffness(const CompressionTest& base, doubl
       std::ostringstream m;
       m << "bond stiffness calibration (" << (specimen_based ? "specimen" : "plate") << "): the target E = " << target
         << " Pa lies outside what the tried k_n from " << std::pow(10.0, lo) << " to " << std::pow(10.0, hi)
-        << " Pa/m give (" << std::pow(10.0, f_lo + goal) << " to " << std::pow(10.0, f_hi + goal)
-        << " Pa); widen the range";
-      throw std::invalid_argument(m.str());
+        << " Pa/m give (" << std::pow(10.0, f_lo + goal) << " to " << std::pow(10.0, f_hi + goal) << " Pa)";
+      solution.why_not = m.str();
+      return solution;
     }
     for (int it = 0; it < 100 && hi - lo > 1e-12; ++it) {
       const double mid = 0.5 * (lo + hi), f_mid = residual(mid);
       if ((f_mid < 0.0) == (f_lo < 0.0)) lo = mid, f_lo = f_mid;
       else hi = mid;
     }
+    solution.found = true;
     solution.normal_stiffness = std::pow(10.0, 0.5 * (lo + hi));
     solution.check = run_at(solution.normal_stiffness);
     return solution;
   };
   c.plate = solve(false);
   c.specimen = solve(true);
+  if (!c.plate.found && !c.specimen.found)
+    throw std::invalid_argument(c.plate.why_not + "; " + c.specimen.why_not + "; widen the range");
   return c;
 }
 

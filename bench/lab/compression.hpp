@@ -90,8 +90,10 @@ CompressionResult run_compression(const CompressionTest& test);
 /// stalk's own shortening.
 struct StiffnessSolution {
   calibration::PolynomialModel fit;   ///< log10 E as a function of log10 k_n
-  double normal_stiffness;            ///< [Pa/m] the solution
-  CompressionResult check;            ///< the run at the solution
+  bool found = false;                 ///< false: the target lies outside what the tried k_n give
+  std::string why_not;                ///< when not found: the range the runs spanned
+  double normal_stiffness = NAN;      ///< [Pa/m] the solution
+  CompressionResult check{};          ///< the run at the solution
 };
 struct StiffnessCalibration {
   std::vector<double> normal_stiffness;  ///< [Pa/m] tried
@@ -101,8 +103,10 @@ struct StiffnessCalibration {
   StiffnessSolution plate, specimen;
 };
 
-/// Throws std::invalid_argument when fewer than 2 stiffnesses are given, or when the target lies
-/// outside the range a fit spans (naming the range).
+/// A coarse level may have no solution on the plate displacement: the Hertz compliance of its few
+/// large end spheres against the plates caps the plate-based E (medium: 1.7e9 Pa, coarse: 0.42e9
+/// Pa, however stiff the bonds). Throws std::invalid_argument when fewer than 2 stiffnesses are
+/// given, or when neither measure has a solution in the tried range (naming the ranges).
 StiffnessCalibration calibrate_bond_stiffness(const CompressionTest& base, double target_youngs_modulus,
                                               const std::vector<double>& normal_stiffnesses, double shear_ratio);
 

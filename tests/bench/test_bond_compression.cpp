@@ -52,6 +52,25 @@ TEST_CASE("A medium bonded stalk compressed slowly between plates is quasi-stati
   CHECK(twice.specimen_youngs_modulus == Approx(2.0 * r.specimen_youngs_modulus).epsilon(0.03));
 }
 
+TEST_CASE("The coarse levels' plate-based modulus is capped by the end spheres' contacts with the plates",
+          "[physics]") {
+  // Bonds 30 times stiffer raise the stalk's own modulus 30 times but the plate reading hardly:
+  // the few large end spheres' Hertz contacts are in series with the stalk.
+  for (const char* level : {"coarse", "medium"}) {
+    auto test = test_at(level);
+    std::vector<lab::CompressionResult> r;
+    for (double kn : {3e11, 1e13}) {
+      test.bond.normal_stiffness = kn;
+      test.bond.shear_stiffness = shear_ratio * kn;
+      r.push_back(lab::run_compression(test));
+      print(level, r.back(), kn);
+    }
+    CHECK(r[1].specimen_youngs_modulus == Approx(r[0].specimen_youngs_modulus * 1e13 / 3e11).epsilon(0.05));
+    CHECK(r[1].youngs_modulus < 1.6 * r[0].youngs_modulus);
+    CHECK(r[1].youngs_modulus < 0.5 * target);
+  }
+}
+
 TEST_CASE("The paper-level bonded stalk's bond stiffness calibrated to E = 4.34e9 Pa by the compression test",
           "[slow]") {
   const auto test = test_at("paper");
@@ -61,6 +80,8 @@ TEST_CASE("The paper-level bonded stalk's bond stiffness calibrated to E = 4.34e
   print("paper, specimen-based solution", c.specimen.check, c.specimen.normal_stiffness);
   std::printf("plate fit: %s\nspecimen fit: %s\n", c.plate.fit.equation("log10_E", 6).c_str(),
               c.specimen.fit.equation("log10_E", 6).c_str());
+  REQUIRE(c.plate.found);
+  REQUIRE(c.specimen.found);
   CHECK(c.plate.check.youngs_modulus == Approx(target).epsilon(0.03));
   CHECK(c.specimen.check.specimen_youngs_modulus == Approx(target).epsilon(0.03));
   CHECK(c.plate.check.kinetic_energy_ratio < 1e-2);
