@@ -352,7 +352,7 @@ void Simulation::compute_forces() {
     }
   }
   // A bond that breaks leaves its pair to the contact law from the next step on.
-  if (!bonds_.empty() && bonds_.add_forces(s, dt) > 0) neighbours_.invalidate();
+  if (!bonds_.empty() && bonds_.add_forces(s, s.force.data(), s.torque.data(), dt) > 0) neighbours_.invalidate();
   for (std::size_t c = 0; c < clumps_.size(); ++c) {
     Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
     for (std::uint32_t k = 0; k < clumps_.sphere_count[c]; ++k) {

@@ -81,7 +81,7 @@ BondState BondStore::state(std::size_t k) const {
           rest_length_[k]};
 }
 
-std::size_t BondStore::add_forces(particles::SphereStore& s, double dt) {
+std::size_t BondStore::add_forces(const particles::SphereStore& s, Vec3* force_out, Vec3* torque_out, double dt) {
   std::size_t broken_now = 0;
   for (std::size_t k = 0; k < size(); ++k) {
     if (!intact_[k]) continue;
@@ -148,10 +148,10 @@ std::size_t BondStore::add_forces(particles::SphereStore& s, double dt) {
                 bond_damping_coefficient(z, p.normal_stiffness * section.bending_inertia, inertia) * ws;
     }
     const Vec3 n_cross_force = n.cross(force);
-    s.force[i] += force;
-    s.force[j] -= force;
-    s.torque[i] += moment - arm_i * n_cross_force;
-    s.torque[j] -= moment + arm_j * n_cross_force;
+    force_out[i] += force;
+    force_out[j] -= force;
+    torque_out[i] += moment - arm_i * n_cross_force;
+    torque_out[j] -= moment + arm_j * n_cross_force;
   }
   if (broken_now > 0) excluded_valid_ = keys_valid_ = false;
   return broken_now;

@@ -48,11 +48,13 @@ class BondStore {
   BondState state(std::size_t k) const;
   const BondParameters& parameters(std::size_t k) const { return parameter_sets_[parameter_index_[k]]; }
 
-  /// Adds every intact bond's force and torque to `spheres.force` / `spheres.torque` (which hold
-  /// the contact sums already), advancing the bonds' incremental state by `dt`, and breaks the
-  /// bonds whose stress exceeds their strength (their force is then not applied). Returns the
-  /// number of bonds broken in this call; the caller must then rebuild its neighbour list.
-  std::size_t add_forces(particles::SphereStore& spheres, double dt);
+  /// Adds every intact bond's force and torque on sphere i to force[i] and torque[i] (arrays of
+  /// spheres.size(), e.g. the spheres' own sums or a thread's buffer that is summed later),
+  /// advancing the bonds' incremental state by `dt`, and breaks the bonds whose stress exceeds
+  /// their strength (their force is then not applied). Reads positions and (half-step)
+  /// velocities only. Serial: bonds are few beside contacts. Returns the number of bonds broken
+  /// in this call; the caller must then rebuild its neighbour list.
+  std::size_t add_forces(const particles::SphereStore& spheres, Vec3* force, Vec3* torque, double dt);
 
   /// Pairs of intact bonds, for VerletList::build; recomputed after bonds change or move.
   const neighbour::ExcludedPairs& excluded_pairs(std::size_t sphere_count);

@@ -33,7 +33,7 @@ struct Pair {
     spheres.position[1] += dt * v;
     for (auto& f : spheres.force) f.setZero();
     for (auto& t : spheres.torque) t.setZero();
-    return bonds.add_forces(spheres, dt);
+    return bonds.add_forces(spheres, spheres.force.data(), spheres.torque.data(), dt);
   }
 };
 
@@ -130,7 +130,7 @@ TEST_CASE("A bonded pair turned as one rigid body carries its loads with it and 
     pair.spheres.angular_velocity[0] = pair.spheres.angular_velocity[1] = Vec3(0, 0, omega);
     for (auto& f : pair.spheres.force) f.setZero();
     for (auto& t : pair.spheres.torque) t.setZero();
-    pair.bonds.add_forces(pair.spheres, dt);
+    pair.bonds.add_forces(pair.spheres, pair.spheres.force.data(), pair.spheres.torque.data(), dt);
   }
   const auto st = pair.bonds.state(0);
   INFO("shear before " << shear0.transpose() << ", after " << st.shear_force.transpose());
