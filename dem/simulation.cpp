@@ -105,6 +105,13 @@ std::size_t Simulation::add_wall(const walls::Wall& wall) {
   return walls_.size() - 1;
 }
 
+std::size_t Simulation::add_bond(std::size_t i, std::size_t j, const bond::BondParameters& parameters) {
+  const std::size_t k = bonds_.add(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j), parameters, spheres_);
+  neighbours_.invalidate();  // the next build leaves the bonded pair out
+  forces_valid_ = false;
+  return k;
+}
+
 std::size_t Simulation::body_count() const {
   std::size_t free = 0;
   for (int b : spheres_.body) free += b < 0;
@@ -231,7 +238,8 @@ void Simulation::evaluate(bool moved, double half_dt) {
     // Renumbering pays off only once positions have mixed; every few builds is enough, and it
     // saves carrying the whole list's history through a permutation at every build.
     if (spatial_sorting_ && clumps_.size() == 0 && n > 1 && builds_since_sort_++ % 8 == 0) sort_spatially();
-    neighbours_.build(s.position, s.radius, s.body, s.fixed, skin_, threads_);
+    neighbours_.build(s.position, s.radius, s.body, s.fixed, skin_, threads_,
+                      bonds_.empty() ? nullptr : &bonds_.excluded_pairs(n));
     build_wall_candidates();
   }
   const int team = team_size_for(n);
@@ -246,6 +254,8 @@ void Simulation::evaluate(bool moved, double half_dt) {
   // Only the EPSD rolling model reads the pair's rolling inertia; skip its divisions otherwise.
   const bool needs_rolling_inertia = std::holds_alternative<contact::rolling::EpsdRolling>(law_.rolling);
   auto& clumps = clumps_;
+  const bool has_bonds = !bonds_.empty();
+  std::size_t broken_bonds = 0;
 
 #pragma omp parallel num_threads(team)
   {
@@ -319,6 +329,13 @@ void Simulation::evaluate(bool moved, double half_dt) {
       }
       force[i] += force_i;
       torque[i] += torque_i;
+    }
+
+    // Bonds (serial: a stalk has a few thousand) into thread 0's buffer, after every pair force and
+    // before the sums and the kick; `single` ends with a barrier.
+    if (has_bonds) {
+#pragma omp single
+      broken_bonds = bonds_.add_forces(s, buffers_[0].force.data(), buffers_[0].torque.data(), dt);
     }
 
     // Sum the threads' forces, add the walls', and (in a step) give free spheres their second half
@@ -415,6 +432,8 @@ void Simulation::evaluate(bool moved, double half_dt) {
       wall_torque_[w] += b.wall_torque[w];
     }
   }
+  // A bond that breaks leaves its pair to the contact law from the next step on.
+  if (broken_bonds > 0) neighbours_.invalidate();
   forces_valid_ = true;
 }
 
@@ -460,6 +479,7 @@ void Simulation::sort_spatially() {
     h = std::move(moved);
   }
   neighbours_.permute(old_to_new);
+  bonds_.permute(old_to_new);
 }
 
 bool Simulation::walls_moved_beyond_skin() const {
@@ -570,6 +590,7 @@ std::size_t Simulation::remove_outside(const Box& box) {
     h = std::move(kept_history);
   }
   neighbours_.remap(map);
+  bonds_.remap(map);
   neighbours_.invalidate();  // rebuild (and the wall candidates with it) on the next evaluation
   forces_valid_ = false;
   return removed;
@@ -577,7 +598,7 @@ std::size_t Simulation::remove_outside(const Box& box) {
 
 std::vector<std::uint8_t> Simulation::save_state() const {
   ByteWriter out;
-  out.put<std::uint32_t>(0x44454D32);  // "DEM2"
+  out.put<std::uint32_t>(0x44454D33);  // "DEM3": fixed bodies and bonds
   out.put(time_);
   out.put(step_count_);
   out.put(next_id_);
@@ -621,6 +642,7 @@ std::vector<std::uint8_t> Simulation::save_state() const {
   out.put_vector(wall_torque_);
   out.put(pair_contacts_);
   out.put(wall_contacts_);
+  bonds_.save(out);
   neighbours_.save(out);
   out.put_vector(wall_candidate_offsets_);
   out.put_vector(wall_candidates_);
@@ -631,7 +653,7 @@ std::vector<std::uint8_t> Simulation::save_state() const {
 
 void Simulation::load_state(const std::vector<std::uint8_t>& bytes) {
   ByteReader in(bytes);
-  if (in.get<std::uint32_t>() != 0x44454D32)
+  if (in.get<std::uint32_t>() != 0x44454D33)
     throw std::invalid_argument("checkpoint: not a calbench DEM state (or one written by an older version)");
   time_ = in.get<double>();
   step_count_ = in.get<std::uint64_t>();
@@ -679,6 +701,7 @@ void Simulation::load_state(const std::vector<std::uint8_t>& bytes) {
   wall_torque_ = in.get_vector<Vec3>();
   pair_contacts_ = in.get<std::size_t>();
   wall_contacts_ = in.get<std::size_t>();
+  bonds_.load(in);
   neighbours_.load(in);
   wall_candidate_offsets_ = in.get_vector<std::uint32_t>();
   wall_candidates_ = in.get_vector<WallCandidate>();

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "dem/bond/bond_store.hpp"
 #include "dem/clump/mass_properties.hpp"
 #include "dem/contact/contact_law.hpp"
 #include "dem/material/material.hpp"
@@ -73,6 +74,11 @@ class Simulation {
   /// walls. There is no unfixing: build a new Simulation for that.
   void fix_sphere(std::size_t i);
   void fix_clump(std::size_t c);
+  /// Joins free spheres i and j with a parallel bond (dem/bond/parallel_bond.hpp), unloaded at
+  /// their current positions; while it is intact the pair feels the bond instead of the contact
+  /// law. Indices are those of now (spatial sorting renumbers the bonds with the spheres).
+  /// Returns the bond's index in bonds().
+  std::size_t add_bond(std::size_t i, std::size_t j, const bond::BondParameters& parameters);
 
   /// Removes free spheres and whole clumps whose centre lies outside `box`; returns how many
   /// bodies were removed.
@@ -113,6 +119,9 @@ class Simulation {
   /// Mean number of sphere-sphere contacts per sphere, 2 C / N.
   double coordination_number() const;
   std::size_t neighbour_list_builds() const { return neighbours_.builds(); }
+  const bond::BondStore& bonds() const { return bonds_; }
+  std::size_t bond_count() const { return bonds_.intact_count(); }         ///< intact bonds
+  std::size_t broken_bond_count() const { return bonds_.broken_count(); }
 
   /// The whole dynamic state (bodies, walls' poses, contact histories, neighbour list, forces)
   /// as bytes; load_state() on a Simulation built with the same table, law and walls continues
@@ -141,6 +150,7 @@ class Simulation {
   std::vector<walls::Wall> walls_;
   std::vector<std::vector<contact::ContactHistory>> wall_history_;  // [wall][sphere]
   neighbour::VerletList neighbours_;
+  bond::BondStore bonds_;
   // Walls each sphere may touch before the next rebuild (CSR by sphere), found with the skin as
   // margin; a rotating wall is listed for every sphere. Poses at the build bound the wall travel.
   // Each candidate is one element (a mesh triangle; the whole wall for an analytic one), grouped by
