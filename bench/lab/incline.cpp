@@ -162,12 +162,13 @@ Settings read_settings(const config::Table& root) {
   const auto plate = root.table("plate");
   s.orientation = plate.choice("orientation", {"along", "across"}, "along");
   s.orientation_jitter = plate.number_in("orientation_jitter_deg", 0.0, 90.0) * degree;
-  s.initial_angle = plate.number_in("initial_angle_deg", 0.0, 80.0) * degree;
+  s.approach_angle = plate.number_in("approach_angle_deg", 0.0, 80.0) * degree;
+  s.approach_rate = plate.number_in("approach_rate_deg_per_s", 1e-3, 1e3) * degree;
   s.tilt_rate = plate.number_in("tilt_rate_deg_per_s", 1e-3, 1e3) * degree;
   s.max_angle = plate.number_in("max_angle_deg", 1.0, 89.0) * degree;
-  if (s.max_angle <= s.initial_angle)
+  if (s.max_angle <= s.approach_angle)
     throw std::invalid_argument(plate.where("max_angle_deg") + ": key 'plate.max_angle_deg': expected more than " +
-                                "plate.initial_angle_deg");
+                                "plate.approach_angle_deg");
   s.settle_time = plate.number_in("settle_time", 0.0, 100.0);
   const auto detection = root.table("detection");
   s.frame_rate = detection.number_in("frame_rate", 1.0, 1e7);
@@ -193,25 +194,25 @@ Trial run_trial(const Settings& s, std::uint64_t seed, int threads, const std::f
 
   dem::Simulation sim = s.setup.simulation();
   sim.set_threads(threads);
-  // The plate: a plane through the origin tilted by the initial angle about y, so +x runs down
-  // the slope; the tilt then turns it further about y (the hinge through the stalk's contact, so
-  // the stalk is not carried around a circle).
-  const Quaternion tilt(Eigen::AngleAxisd(s.initial_angle, Vec3::UnitY()));
+  // The plate: level, as in Figure 4, through the origin; the tilt turns it about y, so +x runs
+  // down the slope (the hinge through the stalk's contact, so the stalk is not carried around a
+  // circle). It turns at the approach rate up to the approach angle, then at the tilt rate; the
+  // rate is changed in the wall's motion between frames (never zero, so the core keeps checking
+  // the rotating wall against every sphere).
   dem::walls::Plane plane;
-  plane.normal = tilt * Vec3::UnitZ();
-  plane.u = tilt * Vec3::UnitX();
   dem::walls::Wall plate;
   plate.shape = plane;
   plate.material = 1;
-  plate.motion.angular_velocity = Vec3(0.0, s.tilt_rate, 0.0);
+  const bool approaching = s.approach_angle > 0.0;
+  plate.motion.angular_velocity = Vec3(0.0, approaching ? s.approach_rate : s.tilt_rate, 0.0);
   plate.motion.start_time = s.settle_time;
   sim.add_wall(plate);
 
   // Cylinder axis (z of the particle frame) down the slope (x) or across it (y), yawed about the
-  // plate normal by the jitter.
+  // plate normal (z) by the jitter.
   const Quaternion lay = s.orientation == "along" ? Quaternion(Eigen::AngleAxisd(M_PI / 2, Vec3::UnitY()))
                                                   : Quaternion(Eigen::AngleAxisd(-M_PI / 2, Vec3::UnitX()));
-  const Quaternion orientation = tilt * Quaternion(Eigen::AngleAxisd(trial.yaw, Vec3::UnitZ())) * lay *
+  const Quaternion orientation = Quaternion(Eigen::AngleAxisd(trial.yaw, Vec3::UnitZ())) * lay *
                                  Quaternion(Eigen::AngleAxisd(spin, Vec3::UnitZ()));
   place_on_plane(sim, particle, orientation, Vec3::Zero(), plane.normal);
   sim.set_time_step(s.setup.time_step_fraction * sim.rayleigh_time());
@@ -219,7 +220,8 @@ Trial run_trial(const Settings& s, std::uint64_t seed, int threads, const std::f
       std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(1.0 / (s.frame_rate * sim.time_step()))));
 
   const auto& body = sim.clumps();
-  const auto& wall = sim.walls()[0];
+  auto& wall = sim.walls()[0];
+  bool approach_done = !approaching;
   const Vec3 placed = wall.to_reference(body.position[0]);
   while (sim.time() < s.settle_time) sim.run(frame_steps);
   // From here on the stalk is followed in the plate's frame: displacement and rotation relative
@@ -235,6 +237,10 @@ Trial run_trial(const Settings& s, std::uint64_t seed, int threads, const std::f
     sim.run(frame_steps);
     const Vec3 normal = wall.rotation * plane.normal;
     const double angle = std::acos(std::clamp(normal.z(), -1.0, 1.0));  // the goniometer
+    if (!approach_done && angle >= s.approach_angle) {
+      wall.motion.angular_velocity = Vec3(0.0, s.tilt_rate, 0.0);
+      approach_done = true;
+    }
     const double travel = (wall.to_reference(body.position[0]) - start).norm();
     const Vec3 axis = stalk_axis(sim, 0, particle);
     const Vec3 omega = body.angular_velocity(0) - wall.angular_velocity(sim.time());
@@ -253,7 +259,7 @@ Trial run_trial(const Settings& s, std::uint64_t seed, int threads, const std::f
       break;
     }
     if (!moving && angle > s.max_angle) break;
-    if (on_progress) on_progress(std::clamp((angle - s.initial_angle) / (s.max_angle - s.initial_angle), 0.0, 1.0));
+    if (on_progress) on_progress(std::clamp(angle / s.max_angle, 0.0, 1.0));
   }
   trial.simulated_time = sim.time();
   return trial;
@@ -286,7 +292,8 @@ LabResult run(const config::Table& config, RunContext& ctx) {
   r.inputs = s.setup.inputs();
   r.inputs["plate"] = {{"orientation", s.orientation},
                        {"orientation_jitter_deg", s.orientation_jitter / degree},
-                       {"initial_angle_deg", s.initial_angle / degree},
+                       {"approach_angle_deg", s.approach_angle / degree},
+                       {"approach_rate_deg_per_s", s.approach_rate / degree},
                        {"tilt_rate_deg_per_s", s.tilt_rate / degree},
                        {"max_angle_deg", s.max_angle / degree},
                        {"settle_time", s.settle_time}};

@@ -80,10 +80,11 @@ struct Settings {
   int repeats = 10;                     ///< 2.3.4: 10
   std::string orientation = "along";    ///< stalk axis "along" the slope (slides) or "across" it (rolls)
   double orientation_jitter = 0.0;      ///< [rad] uniform +- yaw about the plate normal
-  double initial_angle = 0.0;           ///< [rad] plate angle while the stalk settles
-  double tilt_rate = 0.0;               ///< [rad/s]
+  double approach_angle = 0.0;          ///< [rad] reached at approach_rate, then tilt_rate
+  double approach_rate = 0.0;           ///< [rad/s] from level (where the stalk settles)
+  double tilt_rate = 0.0;               ///< [rad/s] the measuring rate
   double max_angle = 0.0;               ///< [rad] a repeat that has not moved by then is "none"
-  double settle_time = 0.0;             ///< [s] at the initial angle before the tilt starts
+  double settle_time = 0.0;             ///< [s] on the level plate before the tilt starts
   double frame_rate = 510.0;            ///< [1/s] how often the camera and goniometer are read
   double slip_threshold = 1e-4;         ///< [m] displacement relative to the plate that is onset
   double classify_distance = 2e-3;      ///< [m] travel after which slip/roll is decided

@@ -115,6 +115,7 @@ Trial run_trial(const Settings& s, double angle, std::uint64_t seed, int threads
 
   // Frames: time and the centroid as the camera sees it (looking along y: the x-z plane).
   std::deque<std::pair<double, Vec3>> frames{{0.0, start}};
+  double previous_rotational = 0.0;  // at the frame before the last
   double resting_since = -1.0;
   std::size_t done_steps = 0;
   for (int k = 1;; ++k) {
@@ -123,6 +124,7 @@ Trial run_trial(const Settings& s, double angle, std::uint64_t seed, int threads
     done_steps = target;
     Vec3 x = body.position[0];
     x.y() = 0.0;
+    const double rotational = rotational_energy(body, 0);
     frames.emplace_back(sim.time(), x);
     if (frames.size() > 3) frames.pop_front();
     const double travel = (body.position[0] - start).dot(down);
@@ -140,9 +142,12 @@ Trial run_trial(const Settings& s, double angle, std::uint64_t seed, int threads
                             x1 * ((2 * crossing - t0 - t2) / ((t1 - t0) * (t1 - t2))) +
                             x2 * ((2 * crossing - t0 - t1) / ((t2 - t0) * (t2 - t1)));
       t.speed = velocity.norm();
+      // The rotational energy at the same instant, interpolated between the two frames.
+      t.rotational = previous_rotational + (rotational - previous_rotational) * (crossing - t1) / (t2 - t1);
       t.reached = true;
       break;
     }
+    previous_rotational = rotational;
     const double speed = body.velocity[0].norm();
     if (speed < s.rest_speed && sim.time() > s.rest_time) {
       if (resting_since < 0) resting_since = sim.time();
@@ -154,7 +159,7 @@ Trial run_trial(const Settings& s, double angle, std::uint64_t seed, int threads
     if (on_progress) on_progress(std::clamp(travel / s.length, 0.0, 1.0));
   }
   t.kinetic = 0.5 * t.mass * t.speed * t.speed;
-  t.rotational = rotational_energy(body, 0);
+  if (!t.reached) t.rotational = rotational_energy(body, 0);
   t.loss_ratio = (t.potential - t.kinetic) / t.potential;  // eq. (9)
   t.loss_ratio_with_rotation = (t.potential - t.kinetic - t.rotational) / t.potential;
   const Vec3 axis = stalk_axis(sim, 0, particle);
