@@ -5,7 +5,7 @@ configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/bench/versio
 calbench_add_library(calbench_bench ${CMAKE_CURRENT_SOURCE_DIR}
   EXCLUDE "/cli/"
   LINK calbench_dem calbench_imaging calbench_calibration calbench_data
-       PkgConfig::tomlplusplus nlohmann_json::nlohmann_json)
+       PkgConfig::tomlplusplus nlohmann_json::nlohmann_json SQLite::SQLite3)
 target_include_directories(calbench_bench PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
 file(GLOB_RECURSE cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
