@@ -128,7 +128,18 @@ LabResult run(const config::Table& config, RunContext& ctx) {
       if (save)
         for (const auto& path : imaging::write_stages(stages, ctx.out, stem))
           ctx.artefacts.push_back(path.filename().string());
-      const auto from_positions = repose::silhouette_angle(pile, direction, outcome.chassis_top, setup.bin_width, setup.band);
+      // The cross-check must not cost the measurement: a profile it cannot fit is reported as such.
+      nlohmann::json silhouette;
+      try {
+        const auto from_positions =
+            repose::silhouette_angle(pile, direction, outcome.chassis_top, setup.bin_width, setup.band);
+        silhouette = {{"angle_deg", from_positions.angle_deg()},
+                      {"left", side_json(from_positions.left)},
+                      {"right", side_json(from_positions.right)},
+                      {"height_m", from_positions.height}};
+      } catch (const std::invalid_argument& e) {
+        silhouette = {{"angle_deg", nullptr}, {"error", e.what()}};
+      }
       view_angles.push_back(measured.angle_deg());
       views.push_back({{"direction", direction},
                        {"image", stem + ".png"},
@@ -137,11 +148,7 @@ LabResult run(const config::Table& config, RunContext& ctx) {
                        {"right", side_json(measured.right)},
                        {"pile_height_px", measured.height_px},
                        {"base_strip", measured.base_strip},
-                       {"silhouette_from_positions",
-                        {{"angle_deg", from_positions.angle_deg()},
-                         {"left", side_json(from_positions.left)},
-                         {"right", side_json(from_positions.right)},
-                         {"height_m", from_positions.height}}}});
+                       {"silhouette_from_positions", silhouette}});
     }
     const double views_mean = mean_of(view_angles);
     if (setup.repeats == 1)
@@ -149,21 +156,30 @@ LabResult run(const config::Table& config, RunContext& ctx) {
     else
       result.samples.push_back(views_mean);
 
-    const auto geometric =
-        repose::geometric_angle(pile, outcome.chassis_top, setup.sectors, setup.bin_width, setup.band);
-    all_geometric.push_back(geometric.angle_deg);
-    nlohmann::json sectors = nlohmann::json::array();
-    for (const auto& p : geometric.pairs)
-      sectors.push_back({{"azimuth_deg", p.azimuth_deg},
-                         {"left", side_json(p.fit.left)},
-                         {"right", side_json(p.fit.right)},
-                         {"height_m", p.fit.height}});
+    nlohmann::json geometric_json;
+    try {
+      const auto geometric =
+          repose::geometric_angle(pile, outcome.chassis_top, setup.sectors, setup.bin_width, setup.band);
+      all_geometric.push_back(geometric.angle_deg);
+      nlohmann::json sectors = nlohmann::json::array();
+      for (const auto& p : geometric.pairs)
+        sectors.push_back({{"azimuth_deg", p.azimuth_deg},
+                           {"left", side_json(p.fit.left)},
+                           {"right", side_json(p.fit.right)},
+                           {"height_m", p.fit.height}});
+      geometric_json = {{"angle_deg", geometric.angle_deg}, {"sd_deg", geometric.sd_deg}, {"sector_pairs", sectors}};
+    } catch (const std::invalid_argument& e) {
+      geometric_json = {{"angle_deg", nullptr}, {"error", e.what()}};
+    }
+    const nlohmann::json difference =
+        geometric_json["angle_deg"].is_null() ? nlohmann::json(nullptr)
+                                              : nlohmann::json(views_mean - geometric_json["angle_deg"].get<double>());
     repeats.push_back(
         {{"seed", seed},
          {"views", views},
          {"angle_deg", views_mean},
-         {"geometric", {{"angle_deg", geometric.angle_deg}, {"sd_deg", geometric.sd_deg}, {"sector_pairs", sectors}}},
-         {"image_minus_geometric_deg", views_mean - geometric.angle_deg},
+         {"geometric", geometric_json},
+         {"image_minus_geometric_deg", difference},
          {"stalks_requested", setup.count},
          {"stalks_inserted", outcome.stalks_inserted},
          {"stalks_removed", outcome.stalks_removed},
@@ -189,7 +205,7 @@ LabResult run(const config::Table& config, RunContext& ctx) {
 
   result.details = {
       {"repeats", repeats},
-      {"geometric_angle_deg", mean_of(all_geometric)},
+      {"geometric_angle_deg", all_geometric.empty() ? nlohmann::json(nullptr) : nlohmann::json(mean_of(all_geometric))},
       {"note", "angle_deg samples: the image angle of each view (one repeat) or the mean of the views per repeat; "
                "geometric: outer surface per azimuthal sector from particle positions, same apex and toe rule"},
       {"paper",
