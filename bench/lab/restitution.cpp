@@ -472,7 +472,7 @@ std::string trajectory_plot(const Drop& d) {
   const double t_first = d.track[b.approach.first].time * 1e3, t_last = d.track[b.rebound.first + b.rebound.count - 1].time * 1e3;
   const double tc = b.touch_time * 1e3, tr = b.release_time * 1e3;
   o << "set datafile separator ','\nset key top right\nset grid\n"
-    << "set title 'Filmed drop: centroid height, free-flight fits and the impact time'\n"
+    << "set title 'Filmed drop: centroid height, free-flight fits, touch (dashed) and release (dotted)'\n"
     << "set xlabel 'time after release [ms]'\nset ylabel 'centroid height above the plate [mm]'\n"
     << quadratic_gnuplot("pre", b.approach.z) << quadratic_gnuplot("post", b.rebound.z)
     << "set arrow from " << tc << ", graph 0 to " << tc << ", graph 1 nohead dt 2 lc rgb 'gray40'\n"
@@ -499,7 +499,7 @@ std::string restitution_plot(double input) {
     << " '' skip 1 using 5:15 with points pt 6 ps 1.5 lc rgb '#1f77b4' title 'eq. (7), true velocities',"
     << " '' skip 1 using 5:9 with points pt 5 lc rgb '#2ca02c' title 'V_i/V_0, camera',"
     << " '' skip 1 using 5:13 with points pt 4 ps 1.5 lc rgb '#2ca02c' title 'V_i/V_0, true',"
-    << " '' skip 1 using 5:16 with points pt 9 lc rgb '#d62728' title 'sqrt(E_out/E_in), true',"
+    << " '' skip 1 using 5:16 with points pt 9 lc rgb '#d62728' title 'sqrt(E_{out}/E_{in}), true',"
     << " " << input << " with lines dt 2 lc rgb 'black' title 'contact input e'\n";
   return o.str();
 }

@@ -137,12 +137,11 @@ Bounce analyse_bounce(std::span<const TrackedPoint> points, const FlightOptions&
   b.lowest = static_cast<std::size_t>(
       std::min_element(points.begin(), points.end(), [](const auto& p, const auto& q) { return p.z < q.z; }) -
       points.begin());
-  // The contact stencil nearest the lowest point seeds the impact cluster.
+  // The first contact stencil seeds the impact cluster: a drop's film starts in free fall, and a
+  // low rebound that falls back below its impact height (or lands again) must not be taken for it.
   std::size_t seed = n;
-  for (std::size_t d = 0; d < n && seed == n; ++d) {
-    if (b.lowest >= d && stencil[b.lowest - d] == Stencil::contact) seed = b.lowest - d;
-    else if (b.lowest + d < n && stencil[b.lowest + d] == Stencil::contact) seed = b.lowest + d;
-  }
+  for (std::size_t k = 0; k < n && seed == n; ++k)
+    if (stencil[k] == Stencil::contact) seed = k;
   if (seed == n)
     throw std::invalid_argument(prefix(where) + "no impact: every frame is in free flight within " +
                                 std::to_string(threshold) + " m/s^2 of -g");

@@ -15,7 +15,7 @@
 // pixels across gives a few to ten m/s^2 (sqrt(6) sigma_z fps^2: 0.01 mm of centroid noise is
 // 6 m/s^2 at 510 fps). Stencils with |a_k + g| above the larger of acceleration_tolerance and six
 // robust standard deviations of |a_k + g| over the whole film are contact.
-// The impact is the cluster of contact stencils around the lowest frame (a tumbling stalk hits
+// The impact is the cluster of contact stencils from the first one on (a tumbling stalk hits
 // with one end, then the other: several contacts a few frames apart); it ends where
 // `settle_frames` flight stencils follow one another. Frames of the cluster are not fitted.
 //
@@ -112,7 +112,7 @@ struct Bounce {
 /// Finds the impact in `points` (one per frame, increasing time; frames where the particle was
 /// not found left out: a gap longer than 1.5 frame intervals breaks a free-flight run) and fits
 /// both sides. Throws std::invalid_argument naming `where` when there is no impact (no contact
-/// stencil near the lowest point) or a side has fewer than min_fit_frames flight frames.
+/// stencil) or a side has fewer than min_fit_frames flight frames.
 Bounce analyse_bounce(std::span<const TrackedPoint> points, const FlightOptions& options, std::string_view where);
 
 }  // namespace calbench::imaging::track
