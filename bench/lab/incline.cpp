@@ -205,7 +205,7 @@ Trial run_trial(const Settings& s, std::uint64_t seed, int threads, const std::f
   plate.material = 1;
   const bool approaching = s.approach_angle > 0.0;
   plate.motion.angular_velocity = Vec3(0.0, approaching ? s.approach_rate : s.tilt_rate, 0.0);
-  plate.motion.start_time = s.settle_time;
+  plate.motion.start_time = dem::walls::infinite;  // set once the stalk has settled
   sim.add_wall(plate);
 
   // Cylinder axis (z of the particle frame) down the slope (x) or across it (y), yawed about the
@@ -223,7 +223,12 @@ Trial run_trial(const Settings& s, std::uint64_t seed, int threads, const std::f
   auto& wall = sim.walls()[0];
   bool approach_done = !approaching;
   const Vec3 placed = wall.to_reference(body.position[0]);
-  while (sim.time() < s.settle_time) sim.run(frame_steps);
+  // Settled: at least settle_time on the level plate and then until the stalk is at rest (a stalk
+  // laid on a ridge of its spheres rocks onto a face first); the tilt starts from there.
+  const double at_rest = 1e-6 * particle.mass.mass * 9.81 * particle.diameter;  // [J]
+  while (sim.time() < s.settle_time || (sim.kinetic_energy() > at_rest && sim.time() < 10.0 * s.settle_time + 1.0))
+    sim.run(frame_steps);
+  wall.motion.start_time = sim.time();
   // From here on the stalk is followed in the plate's frame: displacement and rotation relative
   // to the plate, as a camera fixed to the plate would see them.
   const Vec3 start = wall.to_reference(body.position[0]);
@@ -337,7 +342,18 @@ LabResult run(const config::Table& config, RunContext& ctx) {
   }
   std::vector<double> slip_angles;
   for (double mu : r.samples) slip_angles.push_back(std::atan(mu) / degree);
-  if (!slip_angles.empty()) r.details["slip_angle_deg"] = summarise(slip_angles);
+  if (!slip_angles.empty()) {
+    r.details["slip_angle_deg"] = summarise(slip_angles);
+    // The camera sees slip only once the stalk has moved slip_threshold: for a rigid block with
+    // Coulomb friction on a plate tilting at w from gamma_c, a = g w t / cos(gamma_c), so
+    // d = g w t^3 / (6 cos(gamma_c)) and the reading is late by w t. Taking it off leaves what the
+    // multi-sphere contact itself does.
+    const double critical = std::atan(r.input), g = 9.81;
+    const double lag = s.tilt_rate * std::cbrt(6.0 * s.slip_threshold * std::cos(critical) / (g * s.tilt_rate));
+    const double mean_angle = r.details["slip_angle_deg"]["mean"].get<double>() * degree;
+    r.details["detection_lag_deg"] = lag / degree;
+    r.details["lag_corrected_mu_s"] = std::tan(mean_angle - lag);
+  }
   r.details["input_angle_deg"] = std::atan(r.input) / degree;
   ctx.write_artefact("incline_trials.csv", csv.str());
 

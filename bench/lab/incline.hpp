@@ -84,7 +84,7 @@ struct Settings {
   double approach_rate = 0.0;           ///< [rad/s] from level (where the stalk settles)
   double tilt_rate = 0.0;               ///< [rad/s] the measuring rate
   double max_angle = 0.0;               ///< [rad] a repeat that has not moved by then is "none"
-  double settle_time = 0.0;             ///< [s] on the level plate before the tilt starts
+  double settle_time = 0.0;             ///< [s] at least, on the level plate, then until at rest
   double frame_rate = 510.0;            ///< [1/s] how often the camera and goniometer are read
   double slip_threshold = 1e-4;         ///< [m] displacement relative to the plate that is onset
   double classify_distance = 2e-3;      ///< [m] travel after which slip/roll is decided

@@ -125,3 +125,22 @@ TEST_CASE("calbench run density --quick gives back the input density and a plaus
   CHECK(std::filesystem::exists(out.path / "density_particles.csv"));
   CHECK(std::filesystem::exists(out.path / "density_pours.csv"));
 }
+
+TEST_CASE("The default density test: the paper-level clump displaces its own volume, 5.6 % less than its cylinder",
+          "[slow]") {
+  // Pinned from the default run (seed 1): rho = 325.99 +- 0.03 (sd, n = 20), no closed cavity,
+  // m / V_cylinder = 307.9 kg/m^3 (the scalloped shell's union is 5.6 % smaller than the
+  // cylinder), poured bulk density 179 kg/m^3 (solid fraction 0.55) in the 80 mm container.
+  TemporaryFolder out;
+  const auto r = run_calbench("run density --json --out \"" + out.path.string() + "\"");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["n"] == 20);
+  CHECK(j["mean"].get<double>() == Approx(326.0).margin(0.2));
+  const auto& d = j["details"];
+  CHECK(d["envelope_density"]["mean"].get<double>() == Approx(307.9).margin(0.5));
+  CHECK(d["bulk_underfilled_pours"].empty());
+  CHECK(d["bulk_solid_fraction"]["mean"].get<double>() > 0.45);
+  CHECK(d["bulk_solid_fraction"]["mean"].get<double>() < 0.62);
+}

@@ -107,3 +107,19 @@ TEST_CASE("calbench run incline names the key of a bad orientation and refuses u
   CHECK(unknown.status == 2);
   CHECK(unknown.err.find("tilt_rate") != std::string::npos);
 }
+
+TEST_CASE("The default incline test (medium stalk along the slope) gives back mu_s = 0.62 once the lag is off",
+          "[slow]") {
+  // The slipping repeats read tan(32.03 deg) = 0.6256: 0.23 deg of detection lag at 2 deg/s over
+  // atan(0.62) = 31.80 deg; the multi-sphere contact itself adds nothing measurable. A repeat
+  // that tips about its own axis off a ridge of its six-sphere rings is reported as rolling.
+  TemporaryFolder out;
+  const auto r = run_calbench("run incline --json --out \"" + out.path.string() + "\"");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["n"].get<int>() >= 5);
+  CHECK(j["mean"].get<double>() > 0.622);
+  CHECK(j["mean"].get<double>() < 0.630);
+  CHECK(j["details"]["lag_corrected_mu_s"].get<double>() == Approx(0.62).margin(0.003));
+}

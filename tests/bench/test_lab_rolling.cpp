@@ -109,3 +109,24 @@ TEST_CASE("calbench run rolling --quick reports the slope, intercept and R^2 of 
   CHECK(j["mean"].get<double>() == Approx(fit["slope"].get<double>()).epsilon(0.01));
   CHECK(std::filesystem::exists(out.path / "rolling_trials.csv"));
 }
+
+TEST_CASE("The default rolling test (medium stalk, 80 rolls) gives mu_r about 0.11 for the input 0.16", "[slow]") {
+  // Pinned from the default run (seed 1): slope 0.111 +- 0.004, intercept 0.294 +- 0.007,
+  // R^2 0.92; with the rotational energy slope 0.14 and intercept 0.05. The paper's E_k leaves
+  // out about 30 % of the energy (the intercept), and the ring spheres' bumps lose energy at
+  // every angle (the intercept that remains with the rotation included). Limits: 4 standard errors.
+  TemporaryFolder out;
+  const auto r = run_calbench("run rolling --json --out \"" + out.path.string() + "\"");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& fit = j["details"]["fit"];
+  CHECK(j["details"]["reached"] == 80);
+  CHECK(fit["slope"].get<double>() > 0.096);
+  CHECK(fit["slope"].get<double>() < 0.126);
+  CHECK(fit["intercept"].get<double>() > 0.264);
+  CHECK(fit["intercept"].get<double>() < 0.324);
+  CHECK(fit["r2"].get<double>() > 0.85);
+  CHECK(j["details"]["fit_with_rotation"]["intercept"].get<double>() > 0.02);
+  CHECK(j["details"]["fit_with_rotation"]["slope"].get<double>() < 0.16);
+}
