@@ -101,7 +101,7 @@ struct Child {
 Child spawn(const Campaign& c, const RunRow& row, const fs::path& dir, const fs::path& exe) {
   Child child;
   child.row = row;
-  child.out = dir / "runs" / ("run_" + [&] {
+  child.out = fs::absolute(dir) / "runs" / ("run_" + [&] {
                 char b[16];
                 std::snprintf(b, sizeof b, "%04d", row.run_id);
                 return std::string(b);
@@ -336,7 +336,10 @@ RunnerReport run_pending(CampaignFolder& folder, const RunnerOptions& options) {
       else
         error = "exit status " + std::to_string(WEXITSTATUS(status));
       if (!err.empty()) error += ": " + err;
-      if (WIFEXITED(status) && WEXITSTATUS(status) == 2 && input_error.empty())
+      // Status 2 is also how a lab test reports a measurement it cannot make (the repose test's
+      // image pipeline on a pile too small to fit), which is one run's failure. Only while nothing
+      // has succeeded yet does it mean the campaign's config is wrong for every run.
+      if (WIFEXITED(status) && WEXITSTATUS(status) == 2 && input_error.empty() && db.counts().done == 0)
         input_error = "run " + std::to_string(child.row.run_id) + " (calbench run " + c.test +
                       ") rejected its input, so every run would: " + err;
     }

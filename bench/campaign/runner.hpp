@@ -68,10 +68,11 @@ struct RunnerReport {
   StatusCounts counts;  ///< the whole database afterwards
 };
 
-/// Runs every pending run of the folder (any kind), `jobs` at once, until none is left. A run whose
-/// child exits with status 2 (its input was rejected: a wrong config key or value) stops the
-/// campaign: no new run starts, and once the others end std::invalid_argument is thrown with the
-/// child's message, since every other run would fail alike.
+/// Runs every pending run of the folder (any kind), `jobs` at once, until none is left. While no
+/// run of the campaign is done, a child that exits with status 2 (its input was rejected: a wrong
+/// config key or value) stops the campaign: no new run starts, and once the others end
+/// std::invalid_argument is thrown with the child's message, since every other run would fail
+/// alike. Later, status 2 is one failed run (lab tests also use it for a measurement they cannot make).
 RunnerReport run_pending(CampaignFolder& folder, const RunnerOptions& options);
 
 /// The value at a dotted key of a result JSON ("mean", "details.geometric.mean"), if it is a number.

@@ -246,3 +246,22 @@ TEST_CASE("A campaign whose factor key the lab test does not know stops at the f
   CHECK(counts.failed == 1);
   CHECK(counts.pending == 3);
 }
+
+TEST_CASE("Once a run of the campaign is done, a run its lab test rejects is one failed run, not the end", "[cli]") {
+  calbench::test::TemporaryFolder tmp;
+  std::string text = tiny_campaign(1);
+  // The test accepts plate densities up to 1e5 kg/m^3: the runs at B = +1 are rejected, the others not.
+  text.replace(text.find("high = 8000"), 11, "high = 100002");
+  calbench::io::write_file_atomically(tmp.path / "half.toml", text);
+  const auto r = run_calbench("campaign run \"" + (tmp.path / "half.toml").string() + "\" --out \"" +
+                              (tmp.path / "camp").string() + "\" --jobs 1 --json --no-progress");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const auto runs = cp::Database::open(tmp.path / "camp" / "campaign.sqlite").runs();
+  REQUIRE(runs.size() == 5);
+  for (const auto& run : runs) {
+    INFO("run " << run.run_id << " B = " << run.actual[1]);
+    CHECK(run.status == (run.coded[1] > 0.5 ? "failed" : "done"));
+    if (run.status == "failed") CHECK_THAT(run.error, Catch::Contains("exit status 2") && Catch::Contains("plate_density"));
+  }
+}
