@@ -50,7 +50,7 @@ TEST_CASE("dem run refuses an unknown key with its line and a did-you-mean", "[c
   const auto path = write_case("typo.toml", replaced(example(), "sliding_friction = 0.47", "sliding_fricton = 0.47"));
   const auto r = run("dem run " + path + " --quiet");
   CHECK(r.status == 2);
-  CHECK_THAT(r.output, Catch::Contains("typo.toml:28"));  // the [[pair]] that lacks the key
+  CHECK_THAT(r.output, Catch::Contains("typo.toml:29"));  // the [[pair]] that lacks the key
   CHECK_THAT(r.output, Catch::Contains("sliding_fricton"));
 }
 
