@@ -26,11 +26,12 @@ struct Options {
 
 // What the paper does that calbench cannot do yet.
 const char* const missing_stages[] = {
-    "the five single-particle virtual tests (density, compression, restitution, incline, rolling); the DEM "
-    "core (`calbench dem`) and the rigid stalk clump (`calbench particle`) they run on exist",
-    "the bonded-sphere stalk for the compression test",
-    "the virtual repose test (the imaging pipeline it measures with exists: `calbench image`)",
-    "the repose CCD campaign on calbench's own simulations, verification runs and the report",
+    "chaining the single-particle virtual tests into reproduce: density, restitution, incline and rolling run on "
+    "their own (`calbench run NAME`); compression exists as a procedure with the bonded stalk and its calibrated "
+    "bond stiffness but not yet as `calbench run compression`",
+    "chaining the repose CCD campaign into reproduce: the virtual repose test (`calbench run repose`) and "
+    "campaigns with analysis and verification runs (`calbench campaign run|analyze|verify`) exist",
+    "the calibration report (HTML/PDF with the paper's tables and figures beside calbench's)",
 };
 
 std::string fixed(double v, int decimals) {
