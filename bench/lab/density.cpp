@@ -19,13 +19,6 @@ namespace {
 
 constexpr double gravity = 9.81;  // [m/s^2] the simulation's g
 
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
 // Spheres bucketed on a regular grid (each sphere listed in every bucket its bounding box
 // touches), so a point asks only the spheres of its own bucket.
 class SphereGrid {

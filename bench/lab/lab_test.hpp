@@ -70,6 +70,15 @@ struct LabResult {
   nlohmann::json details = nlohmann::json::object();  ///< anything else worth keeping (fits, diagnostics)
 };
 
+/// SplitMix64 (Steele, Lea, Flood 2014): a well-mixed 64-bit hash, so that repeat k of a run gets the
+/// seed splitmix64(splitmix64(base) + k) and neighbouring base seeds give unrelated streams.
+inline std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
 /// mean, sd (n-1), n and standard error of the samples, as JSON.
 nlohmann::json summarise(const std::vector<double>& samples);
 

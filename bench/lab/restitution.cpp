@@ -28,13 +28,6 @@ using imaging::render::Sphere;
 
 constexpr double gravity = 9.81;  // [m/s^2] the simulation's and the experimenter's g
 
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
 std::string format(const char* fmt, double a) {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, fmt, a);

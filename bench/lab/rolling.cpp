@@ -21,13 +21,6 @@ namespace {
 constexpr double degree = M_PI / 180.0;
 constexpr double gravity = 9.81;  // [m/s^2] the simulation's g (dem::Simulation's default)
 
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
 double rotational_energy(const dem::ClumpStore& c, std::size_t k) {
   const Vec3& l = c.body_angular_momentum[k];
   return 0.5 * l.cwiseProduct(l).cwiseQuotient(c.principal_inertia[k]).sum();
