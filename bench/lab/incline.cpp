@@ -37,11 +37,11 @@ StalkOnSteel read_stalk_on_steel(const config::Table& root) {
     throw std::invalid_argument(particle.where("level") + ": key 'particle.level': " + e.what());
   }
   s.random_size = particle.boolean("random_size", true);
-  s.unit = dem::particle::build_stalk(s.stalk, s.level);
 
   const auto material = root.table("material");
   s.youngs_modulus_factor = material.number_in("youngs_modulus_factor", 1e-6, 1.0, 1.0);
   s.stalk.density = material.number_in("particle_density", 1.0, 1e5, t1.stalk_density);
+  s.unit = dem::particle::build_stalk(s.stalk, s.level);  // after the density: its mass depends on it
   s.stalk_material = {"stalk", s.stalk.density,
                       s.youngs_modulus_factor *
                           material.number_in("particle_youngs_modulus", 1e3, 1e13, t1.stalk_youngs_modulus),

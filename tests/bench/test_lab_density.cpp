@@ -126,6 +126,19 @@ TEST_CASE("calbench run density --quick gives back the input density and a plaus
   CHECK(std::filesystem::exists(out.path / "density_pours.csv"));
 }
 
+TEST_CASE("A density set on the command line is the density the immersion gives back", "[cli]") {
+  // The stalk is built after the config's density is read, so its mass follows the setting (it once
+  // kept the template's 326 kg/m^3 whatever was set).
+  TemporaryFolder out;
+  const auto r = run_calbench("run density --quick --json --set material.particle_density=300 --out \"" +
+                              out.path.string() + "\"");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["input"].get<double>() == Approx(300.0));
+  CHECK(std::abs(j["mean"].get<double>() - 300.0) < 2.0);
+}
+
 TEST_CASE("The default density test: the paper-level clump displaces its own volume, 5.6 % less than its cylinder",
           "[slow]") {
   // Pinned from the default run (seed 1): rho = 325.99 +- 0.03 (sd, n = 20), no closed cavity,
