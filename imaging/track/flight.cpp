@@ -60,19 +60,26 @@ std::array<double, 3> about(const Quadratic& q, double t_ref) {
   return {q.c0 + q.c1 * d + q.c2 * d * d, q.c1 + 2.0 * q.c2 * d, q.c2};
 }
 
+// The real roots of a0 + a1 s + a2 s^2, by the numerically stable pair of formulas; a quadratic
+// term negligible over an interval of `span` makes it linear.
+std::vector<double> real_roots(double a0, double a1, double a2, double span) {
+  std::vector<double> roots;
+  if (std::abs(a2) * span < 1e-9 * std::abs(a1)) {
+    if (a1 != 0.0) roots.push_back(-a0 / a1);
+    return roots;
+  }
+  const double disc = a1 * a1 - 4.0 * a2 * a0;
+  if (disc >= 0.0) {
+    const double w = -0.5 * (a1 + std::copysign(std::sqrt(disc), a1));
+    roots.push_back(w / a2);
+    if (w != 0.0) roots.push_back(a0 / w);
+  }
+  return roots;
+}
+
 // The smallest root of a0 + a1 s + a2 s^2 in [lo, hi], or NaN.
 double smallest_root_in(double a0, double a1, double a2, double lo, double hi) {
-  std::vector<double> roots;
-  if (std::abs(a2) * (hi - lo) < 1e-9 * std::abs(a1)) {
-    if (a1 != 0.0) roots.push_back(-a0 / a1);
-  } else {
-    const double disc = a1 * a1 - 4.0 * a2 * a0;
-    if (disc >= 0.0) {
-      const double w = -0.5 * (a1 + std::copysign(std::sqrt(disc), a1));
-      roots.push_back(w / a2);
-      if (w != 0.0) roots.push_back(a0 / w);
-    }
-  }
+  const std::vector<double> roots = real_roots(a0, a1, a2, hi - lo);
   double best = std::numeric_limits<double>::quiet_NaN();
   for (double r : roots)
     if (r >= lo && r <= hi && !(r >= best)) best = r;
@@ -179,18 +186,7 @@ Bounce analyse_bounce(std::span<const TrackedPoint> points, const FlightOptions&
   const double t_from = points[lo - 1].time, t_to = points[hi + 1].time, t_ref = 0.5 * (t_from + t_to);
   const auto p = about(b.approach.z, t_ref), q = about(b.rebound.z, t_ref);
   const double a0 = p[0] - q[0], a1 = p[1] - q[1], a2 = p[2] - q[2];
-  std::vector<double> roots;
-  if (std::abs(a2) * (t_to - t_from) < 1e-9 * std::abs(a1)) {
-    if (a1 != 0.0) roots.push_back(-a0 / a1);
-  } else {
-    const double disc = a1 * a1 - 4.0 * a2 * a0;
-    if (disc >= 0.0) {
-      // The numerically stable pair of roots.
-      const double w = -0.5 * (a1 + std::copysign(std::sqrt(disc), a1));
-      roots.push_back(w / a2);
-      if (w != 0.0) roots.push_back(a0 / w);
-    }
-  }
+  const std::vector<double> roots = real_roots(a0, a1, a2, t_to - t_from);
   double best = std::numeric_limits<double>::infinity();
   for (double s : roots)
     if (s >= t_from - t_ref && s <= t_to - t_ref && std::abs(s) < std::abs(best)) best = s;
