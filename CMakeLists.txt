@@ -21,6 +21,7 @@ add_subdirectory(dem)
 add_subdirectory(imaging)
 add_subdirectory(calibration)
 add_subdirectory(bench)
+include(cmake/CalbenchMPI.cmake)
 
 if(CALBENCH_BUILD_TESTS)
   enable_testing()

@@ -91,63 +91,9 @@ std::string tail_of_file(const fs::path& file, std::size_t max_chars) {
 }
 
 struct Child {
-  pid_t pid = -1;
   RunRow row;
-  fs::path out;
-  double start = 0;
+  LaunchedRun run;
 };
-
-// Everything the child needs is prepared before fork: after it only async-signal-safe calls.
-Child spawn(const Campaign& c, const RunRow& row, const fs::path& dir, const fs::path& exe) {
-  Child child;
-  child.row = row;
-  child.out = fs::absolute(dir) / "runs" / ("run_" + [&] {
-                char b[16];
-                std::snprintf(b, sizeof b, "%04d", row.run_id);
-                return std::string(b);
-              }());
-  fs::remove_all(child.out);  // a half-written folder of an interrupted attempt
-  fs::create_directories(child.out);
-  std::vector<std::string> args{exe.string(), "run", c.test, "--json", "--out", child.out.string(),
-                                "--seed", std::to_string(row.seed), "--threads", std::to_string(c.threads)};
-  if (c.quick) args.push_back("--quick");
-  if (!c.config_file.empty()) {
-    args.push_back("--config");
-    args.push_back(c.config_file);
-  }
-  for (const auto& s : c.sets) {
-    args.push_back("--set");
-    args.push_back(s);
-  }
-  for (std::size_t f = 0; f < c.factors.size(); ++f) {
-    args.push_back("--set");
-    args.push_back(c.factors[f].key + "=" + number_text(row.actual[f]));
-  }
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const std::string out_file = (child.out / "stdout.json").string(), err_file = (child.out / "stderr.log").string();
-  const pid_t parent = getpid();
-  std::fflush(nullptr);
-  const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error("fork failed for run " + std::to_string(row.run_id));
-  if (pid == 0) {
-    prctl(PR_SET_PDEATHSIG, SIGKILL);
-    if (getppid() != parent) _exit(127);  // the runner died before the line above
-    const int o = open(out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int e = open(err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int in = open("/dev/null", O_RDONLY);
-    if (o < 0 || e < 0 || in < 0) _exit(127);
-    dup2(in, 0);
-    dup2(o, 1);
-    dup2(e, 2);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  child.pid = pid;
-  child.start = now_seconds();
-  return child;
-}
 
 class ProgressLine {
  public:
@@ -193,6 +139,90 @@ std::optional<double> response_value(const std::string& result_json, const std::
   }
   if (!node->is_number()) return std::nullopt;
   return node->get<double>();
+}
+
+fs::path run_folder(int run_id) {
+  char b[16];
+  std::snprintf(b, sizeof b, "%04d", run_id);
+  return fs::path("runs") / ("run_" + std::string(b));
+}
+
+std::vector<std::string> run_arguments(const Campaign& c, const RunRow& row, const fs::path& out) {
+  std::vector<std::string> args{"run", c.test, "--json", "--out", out.string(),
+                                "--seed", std::to_string(row.seed), "--threads", std::to_string(c.threads)};
+  if (c.quick) args.push_back("--quick");
+  if (!c.config_file.empty()) {
+    args.push_back("--config");
+    args.push_back(c.config_file);
+  }
+  for (const auto& s : c.sets) {
+    args.push_back("--set");
+    args.push_back(s);
+  }
+  for (std::size_t f = 0; f < c.factors.size(); ++f) {
+    args.push_back("--set");
+    args.push_back(c.factors[f].key + "=" + number_text(row.actual[f]));
+  }
+  return args;
+}
+
+// Everything the child needs is prepared before fork: after it only async-signal-safe calls.
+LaunchedRun launch_run(const fs::path& exe, const std::vector<std::string>& arguments, const fs::path& out) {
+  LaunchedRun run;
+  run.out = out;
+  fs::remove_all(out);  // a half-written folder of an interrupted attempt
+  fs::create_directories(out);
+  std::vector<std::string> args{exe.string()};
+  args.insert(args.end(), arguments.begin(), arguments.end());
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const std::string out_file = (out / "stdout.json").string(), err_file = (out / "stderr.log").string();
+  const pid_t parent = getpid();
+  std::fflush(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("fork failed for " + out.string());
+  if (pid == 0) {
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (getppid() != parent) _exit(127);  // the runner died before the line above
+    const int o = open(out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int e = open(err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int in = open("/dev/null", O_RDONLY);
+    if (o < 0 || e < 0 || in < 0) _exit(127);
+    dup2(in, 0);
+    dup2(o, 1);
+    dup2(e, 2);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  run.pid = pid;
+  run.start = now_seconds();
+  return run;
+}
+
+RunOutcome run_outcome(int status, const fs::path& out, const std::string& response_key, double wall_seconds) {
+  RunOutcome r;
+  r.wall_seconds = wall_seconds;
+  const fs::path result_file = out / "result.json";
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && fs::exists(result_file)) {
+    r.result_json = io::read_file(result_file);
+    r.response = response_value(r.result_json, response_key);
+    if (!r.response) r.error = "result.json has no number at '" + response_key + "'";
+  } else {
+    r.stderr_tail = tail_of_file(out / "stderr.log", 2000);
+    if (WIFSIGNALED(status))
+      r.error = "killed by signal " + std::to_string(WTERMSIG(status));
+    else
+      r.error = "exit status " + std::to_string(WEXITSTATUS(status));
+    if (!r.stderr_tail.empty()) r.error += ": " + r.stderr_tail;
+    r.rejected_input = WIFEXITED(status) && WEXITSTATUS(status) == 2;
+  }
+  return r;
+}
+
+std::string rejected_input_message(const Campaign& c, int run_id, const RunOutcome& outcome) {
+  return "run " + std::to_string(run_id) + " (calbench run " + c.test + ") rejected its input, so every run would: " +
+         outcome.stderr_tail;
 }
 
 bool is_campaign_folder(const fs::path& path) { return fs::is_directory(path) && fs::exists(path / database_name); }
@@ -299,15 +329,12 @@ RunnerReport run_pending(CampaignFolder& folder, const RunnerOptions& options) {
   while (true) {
     while (input_error.empty() && next < queue.size() && static_cast<int>(active.size()) < report.jobs) {
       RunRow& row = queue[next++];
-      const std::string artefacts = (fs::path("runs") / ("run_" + [&] {
-                                       char b[16];
-                                       std::snprintf(b, sizeof b, "%04d", row.run_id);
-                                       return std::string(b);
-                                     }())).string();
-      db.mark_running(row.run_id, utc_timestamp(), artefacts, calbench::version);
-      Child child = spawn(c, row, folder.dir, exe);
+      const fs::path artefacts = run_folder(row.run_id);
+      db.mark_running(row.run_id, utc_timestamp(), artefacts.string(), calbench::version);
+      const fs::path out = fs::absolute(folder.dir) / artefacts;
+      Child child{row, launch_run(exe, run_arguments(c, row, out), out)};
       ++report.launched;
-      active.emplace(child.pid, std::move(child));
+      active.emplace(child.run.pid, std::move(child));
     }
     if (active.empty()) break;
     draw(false);
@@ -321,30 +348,17 @@ RunnerReport run_pending(CampaignFolder& folder, const RunnerOptions& options) {
     if (it == active.end()) continue;  // not one of ours
     Child child = std::move(it->second);
     active.erase(it);
-    const double wall = now_seconds() - child.start;
-    std::string error, result_json;
-    std::optional<double> response;
-    const fs::path result_file = child.out / "result.json";
-    if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && fs::exists(result_file)) {
-      result_json = io::read_file(result_file);
-      response = response_value(result_json, c.response);
-      if (!response) error = "result.json has no number at '" + c.response + "'";
-    } else {
-      const std::string err = tail_of_file(child.out / "stderr.log", 2000);
-      if (WIFSIGNALED(status))
-        error = "killed by signal " + std::to_string(WTERMSIG(status));
-      else
-        error = "exit status " + std::to_string(WEXITSTATUS(status));
-      if (!err.empty()) error += ": " + err;
-      // Status 2 is also how a lab test reports a measurement it cannot make (the repose test's
-      // image pipeline on a pile too small to fit), which is one run's failure. Only while nothing
-      // has succeeded yet does it mean the campaign's config is wrong for every run.
-      if (WIFEXITED(status) && WEXITSTATUS(status) == 2 && input_error.empty() && db.counts().done == 0)
-        input_error = "run " + std::to_string(child.row.run_id) + " (calbench run " + c.test +
-                      ") rejected its input, so every run would: " + err;
-    }
+    const RunOutcome outcome = run_outcome(status, child.run.out, c.response, now_seconds() - child.run.start);
+    // Status 2 is also how a lab test reports a measurement it cannot make (the repose test's
+    // image pipeline on a pile too small to fit), which is one run's failure. Only while nothing
+    // has succeeded yet does it mean the campaign's config is wrong for every run.
+    if (outcome.rejected_input && input_error.empty() && db.counts().done == 0)
+      input_error = rejected_input_message(c, child.row.run_id, outcome);
+    const double wall = outcome.wall_seconds;
+    const std::optional<double>& response = outcome.response;
     const bool ok = response.has_value();
-    db.mark_finished(child.row.run_id, ok ? "done" : "failed", response, result_json, utc_timestamp(), wall, error);
+    db.mark_finished(child.row.run_id, ok ? "done" : "failed", response, outcome.result_json, utc_timestamp(), wall,
+                     outcome.error);
     (ok ? report.done : report.failed) += 1;
     finished_wall += wall;
     ++finished_here;

@@ -15,9 +15,12 @@
 // that are pending, done, failed, or running; on the next start (holding the lock, so nobody else
 // runs them) the running ones go back to pending and everything pending is run. A child outlives a
 // killed runner by no more than an instant: it gets SIGKILL when its parent dies (PR_SET_PDEATHSIG).
+#include <sys/types.h>
+
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "bench/campaign/campaign.hpp"
 #include "bench/campaign/database.hpp"
@@ -74,6 +77,38 @@ struct RunnerReport {
 /// std::invalid_argument is thrown with the child's message, since every other run would fail
 /// alike. Later, status 2 is one failed run (lab tests also use it for a measurement they cannot make).
 RunnerReport run_pending(CampaignFolder& folder, const RunnerOptions& options);
+
+/// One run's launch and reading, as run_pending does them, for runners elsewhere (the MPI workers
+/// of bench/campaign/mpi/): the same child, the same folder, the same judgement of how it ended.
+///
+/// The folder of run `run_id` relative to the campaign folder: "runs/run_0007".
+std::filesystem::path run_folder(int run_id);
+/// The child's arguments after the program path: `run TEST --json --out OUT --seed S --threads T ...`.
+std::vector<std::string> run_arguments(const Campaign& campaign, const RunRow& row, const std::filesystem::path& out);
+
+struct LaunchedRun {
+  pid_t pid = -1;
+  std::filesystem::path out;
+  double start = 0;  ///< [s] steady clock
+};
+/// Empties `out` and starts `exe args...` there, its stdout and stderr in out/stdout.json and
+/// out/stderr.log, killed (SIGKILL) if the calling process dies. Does not wait.
+LaunchedRun launch_run(const std::filesystem::path& exe, const std::vector<std::string>& args,
+                       const std::filesystem::path& out);
+
+struct RunOutcome {
+  std::optional<double> response;  ///< set: the run is done; unset: it failed, see `error`
+  std::string result_json;
+  std::string error;
+  bool rejected_input = false;  ///< it exited with status 2 (see run_pending)
+  std::string stderr_tail;
+  double wall_seconds = 0;
+};
+/// The outcome of a child that ended with waitpid status `wait_status`, read from its folder `out`.
+RunOutcome run_outcome(int wait_status, const std::filesystem::path& out, const std::string& response_key,
+                       double wall_seconds);
+/// The error run_pending throws when run `run_id` rejected its input before any run was done.
+std::string rejected_input_message(const Campaign& campaign, int run_id, const RunOutcome& outcome);
 
 /// The value at a dotted key of a result JSON ("mean", "details.geometric.mean"), if it is a number.
 std::optional<double> response_value(const std::string& result_json, const std::string& dotted_key);
