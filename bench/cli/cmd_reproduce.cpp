@@ -1,20 +1,42 @@
-// `calbench reproduce`: the paper end to end on the embedded default data. Stages that calbench
-// does not have yet are listed as such, never faked.
+// `calbench reproduce`: the paper end to end on the embedded default data (Liu et al., cotton
+// stalk DEM calibration, open access). Stages, each printed as it starts:
+//   statistics    the paper's Table 3 through calbench's RSM engine, every printed number compared
+//   lab           every registered single-particle lab test but repose, into OUT/lab/NAME
+//   campaign      the repose CCD campaign into OUT/campaign (resumable)
+//   verification  analysis, optimum (eq. (11)) and the verification runs at it
+//   report        OUT/report.html and OUT/report.pdf
+// (bench/reproduce/pipeline.hpp). A second run with the same --out continues where the first
+// stopped. Stages calbench does not have are listed as such, never faked.
+//
+// --json keys (a public interface): version, data, seed, quick, comparisons [{where, item, printed,
+// computed, agrees}], agreeing, compared, eliminated, paper_optimum_prediction_deg, optimization
+// {solutions, surface}, not_yet_built, reality, stages (the stages run), and one key per simulation
+// stage, null when it was not run: lab, campaign, verification, report (keys in pipeline.hpp),
+// wall_seconds.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <set>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "bench/campaign/campaign.hpp"
 #include "bench/cli/command.hpp"
+#include "bench/lab/lab_test.hpp"
 #include "bench/paper/paper_data.hpp"
 #include "bench/reproduce/paper_statistics.hpp"
+#include "bench/reproduce/pipeline.hpp"
 #include "bench/version.hpp"
+#include "data/embedded.hpp"
 
 namespace calbench::cli {
 namespace {
+
+namespace fs = std::filesystem;
+
+const char* const stage_names[] = {"statistics", "lab", "campaign", "verification", "report"};
 
 struct Options {
   std::string out = "calbench-reproduce";
@@ -22,17 +44,27 @@ struct Options {
   bool quick = false;
   bool json = false;
   std::uint64_t seed = 1;
+  std::vector<std::string> stages;  ///< empty: all
+  std::string campaign;
+  std::vector<std::string> lab_tests;
+  bool lab_tests_given = false;
+  int jobs = 0;
+  int threads = 1;
+  bool no_pdf = false;
+  bool no_progress = false;
 };
 
-// What the paper does that calbench cannot do yet.
-const char* const missing_stages[] = {
-    "chaining the single-particle virtual tests into reproduce: density, restitution, incline and rolling run on "
-    "their own (`calbench run NAME`); compression exists as a procedure with the bonded stalk and its calibrated "
-    "bond stiffness but not yet as `calbench run compression`",
-    "chaining the repose CCD campaign into reproduce: the virtual repose test (`calbench run repose`) and "
-    "campaigns with analysis and verification runs (`calbench campaign run|analyze|verify`) exist",
-    "the calibration report (HTML/PDF with the paper's tables and figures beside calbench's)",
-};
+// What the paper does that calbench cannot do yet: only what the registry lacks.
+std::vector<std::string> missing_stages() {
+  std::vector<std::string> missing;
+  bool compression = false;
+  for (const auto& t : lab::lab_tests()) compression = compression || t.name == "compression";
+  if (!compression)
+    missing.push_back("the compression test (2.3.2) as a lab test: the procedure and the bond calibration exist "
+                      "(bench/lab/compression.hpp) but `calbench run compression` is not registered, so reproduce "
+                      "cannot run it");
+  return missing;
+}
 
 std::string fixed(double v, int decimals) {
   char buf[64];
@@ -91,8 +123,89 @@ std::string summary_text(const paper::PaperData& paper, const reproduce::PaperSt
      << fixed(paper.optimum[2], 2) << ") predicts " << fixed(s.paper_optimum_prediction, 2)
      << " deg on calbench's fit of Table 3.\n";
 
-  os << "\nNot in calbench yet (the paper's remaining chain; nothing below is simulated or faked):\n";
-  for (const char* m : missing_stages) os << "  - " << m << '\n';
+  return os.str();
+}
+
+std::string stage_value(const nlohmann::json& j, const char* key, int decimals) {
+  if (!j.contains(key) || !j[key].is_number()) return "-";
+  return fixed(j[key].get<double>(), decimals);
+}
+
+std::string stages_text(const paper::PaperData& paper, const nlohmann::json& j) {
+  std::ostringstream os;
+  char line[320];
+  if (!j["lab"].is_null()) {
+    os << "\nStage 3. Single-particle lab tests (section 2.3), each beside the input it was given\n";
+    std::snprintf(line, sizeof line, "  %-12s %-8s %-34s %12s %10s %4s %10s %12s  %s\n", "test", "status", "quantity",
+                  "mean", "sd", "n", "input", "difference", "folder");
+    os << line;
+    for (const auto& t : j["lab"]["tests"]) {
+      std::snprintf(line, sizeof line, "  %-12s %-8s %-34s %12s %10s %4d %10s %12s  %s\n",
+                    t["name"].get<std::string>().c_str(), t["status"].get<std::string>().c_str(),
+                    (t.value("quantity", std::string()) + " " + t.value("symbol", std::string())).substr(0, 34).c_str(),
+                    stage_value(t, "mean", 4).c_str(), stage_value(t, "sd", 4).c_str(), t.value("n", 0),
+                    stage_value(t, "input", 4).c_str(), stage_value(t, "difference", 4).c_str(),
+                    t["dir"].get<std::string>().c_str());
+      os << line;
+      if (!t["error"].get<std::string>().empty()) os << "    error: " << t["error"].get<std::string>() << '\n';
+    }
+  }
+  if (!j["campaign"].is_null()) {
+    const auto& c = j["campaign"];
+    os << "\nStage 4. The repose CCD campaign (section 2.5, Table 3) in " << c["folder"].get<std::string>() << '\n';
+    if (!c["error"].get<std::string>().empty())
+      os << "  error: " << c["error"].get<std::string>() << '\n';
+    else
+      os << "  " << c["counts"]["done"].get<int>() << "/" << c["counts"]["total"].get<int>() << " design runs done, "
+         << c["counts"]["failed"].get<int>() << " failed; this session ran " << c["launched"].get<int>() << " in "
+         << fixed(c["wall_seconds"].get<double>(), 0) << " s" << (c["quick"].get<bool>() ? " (quick fidelity)" : "")
+         << '\n';
+  }
+  if (!j["verification"].is_null()) {
+    const auto& v = j["verification"];
+    os << "\nStage 5. Analysis, optimum to " << fixed(paper.target_deg, 2) << " deg (eq. (11)) and verification (section 3.2)\n";
+    if (v["analysed"].get<bool>())
+      os << "  " << v["model"].get<std::string>() << "\n  R^2 " << stage_value(v, "r2", 4) << ", adjusted "
+         << stage_value(v, "r2_adj", 4) << ", predicted " << stage_value(v, "r2_pred", 4) << " (the paper: "
+         << fixed(paper.table4_fit.r2, 4) << ", " << fixed(paper.table4_fit.r2_adj, 4) << ", "
+         << fixed(paper.table4_fit.r2_pred, 4) << ")\n";
+    if (v.contains("optimum")) {
+      os << "  optimum:";
+      for (auto it = v["optimum"]["factors"].begin(); it != v["optimum"]["factors"].end(); ++it)
+        os << ' ' << it.key() << " = " << fixed(it.value().get<double>(), 4);
+      os << ", predicted " << fixed(v["optimum"]["predicted"].get<double>(), 2) << " deg (the paper: "
+         << fixed(paper.optimum[0], 2) << ", " << fixed(paper.optimum[1], 2) << ", " << fixed(paper.optimum[2], 2) << ")\n";
+    }
+    if (v.contains("runs")) {
+      os << "  verification runs:";
+      for (const auto& r : v["runs"])
+        os << ' ' << (r["response"].is_null() ? r["status"].get<std::string>() : fixed(r["response"].get<double>(), 2));
+      os << '\n';
+    }
+    if (v.contains("mean"))
+      os << "  mean " << fixed(v["mean"].get<double>(), 2) << " deg, relative error of the mean "
+         << fixed(100 * v["relative_error_of_mean"].get<double>(), 2) << " % (EDEM: " << fixed(paper.verification_mean_deg, 2)
+         << " deg, " << fixed(100 * (paper.verification_mean_deg - paper.target_deg) / paper.target_deg, 2) << " %)\n";
+    if (!v["error"].get<std::string>().empty()) os << "  error: " << v["error"].get<std::string>() << '\n';
+  }
+  if (!j["report"].is_null()) {
+    const auto& r = j["report"];
+    os << "\nStage 6. The report\n";
+    if (!r["error"].get<std::string>().empty()) {
+      os << "  error: " << r["error"].get<std::string>() << '\n';
+    } else {
+      os << "  " << r["html"].get<std::string>() << " (" << r["images"].get<int>() << " images)\n";
+      if (!r["pdf"].is_null())
+        os << "  " << r["pdf"].get<std::string>() << '\n';
+      else if (!r["pdf_skipped"].get<std::string>().empty())
+        os << "  PDF skipped: " << r["pdf_skipped"].get<std::string>() << '\n';
+    }
+  }
+  const auto& missing = j["not_yet_built"];
+  if (!missing.empty()) {
+    os << "\nNot in calbench yet (nothing below is simulated or faked):\n";
+    for (const auto& m : missing) os << "  - " << m.get<std::string>() << '\n';
+  }
   os << "\nReality, for comparison: the physical repose angle is " << fixed(paper.repose_angle.mean, 2) << " +- "
      << fixed(paper.repose_angle.sd, 2) << " deg (n = " << paper.repose_angle.n
      << "); EDEM's five verification runs at the optimum average " << fixed(paper.verification_mean_deg, 2)
@@ -105,8 +218,8 @@ nlohmann::json to_json(const paper::PaperData& paper, const reproduce::PaperStat
   j["version"] = version;
   j["data"] = opt.data.empty() ? "embedded" : opt.data;
   j["seed"] = opt.seed;
-  auto& comparisons = j["comparisons"] = nlohmann::json::array();
-  for (const auto& c : s.comparisons)
+  j["quick"] = opt.quick;
+  auto& comparisons = j["comparisons"] = nlohmann::json::array();  for (const auto& c : s.comparisons)
     comparisons.push_back({{"where", c.table}, {"item", c.item}, {"printed", c.printed}, {"computed", c.computed},
                            {"agrees", c.agrees}});
   j["agreeing"] = s.agreeing();
@@ -124,40 +237,132 @@ nlohmann::json to_json(const paper::PaperData& paper, const reproduce::PaperStat
   for (std::size_t k = 0; k < s.analysis.factors.size(); ++k)
     ranges[s.analysis.factors[k].name] = {set.actual_min(k), set.actual_max(k)};
   j["optimization"]["surface"] = {{"is_surface", set.is_surface}, {"dimension", set.dimension}, {"factor_ranges", ranges}};
-  j["not_yet_built"] = missing_stages;
+  j["not_yet_built"] = missing_stages();
   j["reality"]["repose_angle_deg"] = {{"mean", paper.repose_angle.mean}, {"sd", paper.repose_angle.sd}, {"n", paper.repose_angle.n}};
   return j;
 }
 
+std::string campaign_test(const std::string& file) {
+  if (fs::exists(file)) return campaign::read_campaign(file).test;
+  const auto text = data::embedded_file(file);
+  if (!text) throw InputError("--campaign " + file + ": no such file (and no embedded campaign of that name)");
+  return campaign::parse_campaign(std::string(*text), "embedded:" + file, ".").test;
+}
+
 void run(const Options& opt) {
   const auto start = std::chrono::steady_clock::now();
-  std::cerr << "[1/2] reading the paper's data (" << (opt.data.empty() ? "embedded" : opt.data) << ")\n";
-  const auto paper = paper::load_paper_data(opt.data);
-  std::cerr << "[2/2] analysing Table 3, optimising eq. (11)\n";
-  const auto stats = reproduce::paper_statistics(paper, opt.data, opt.seed);
-  const auto text = summary_text(paper, stats);
-  const auto json = to_json(paper, stats, opt);
+  std::set<std::string> stages(opt.stages.begin(), opt.stages.end());
+  if (stages.empty()) stages.insert(std::begin(stage_names), std::end(stage_names));
+  stages.insert("statistics");  // what every reproduce prints first
+  const auto has = [&](const char* s) { return stages.count(s) > 0; };
+  const int total = static_cast<int>(stages.size()) + 1;
+  int step = 0;
+  auto announce = [&](const std::string& what) { std::cerr << "[" << ++step << "/" << total << "] " << what << '\n'; };
 
-  namespace fs = std::filesystem;
-  write_file_atomically(fs::path(opt.out) / "summary.txt", text);
+  announce("reading the paper's data (" + (opt.data.empty() ? std::string("embedded") : opt.data) + ")");
+  const auto paper = paper::load_paper_data(opt.data);
+
+  reproduce::PipelineOptions po;
+  po.out = opt.out;
+  po.quick = opt.quick;
+  po.seed = opt.seed;
+  po.campaign_file = opt.campaign;
+  if (opt.lab_tests_given) {
+    std::vector<std::string> names;
+    for (const auto& n : opt.lab_tests)
+      if (n != "none") names.push_back(n);
+    po.lab_tests = names;
+  }
+  po.jobs = opt.jobs;
+  po.threads = opt.threads;
+  po.pdf = !opt.no_pdf;
+  po.paper_data = opt.data;
+  po.show_progress = !opt.no_progress;
+  po.log = [](const std::string& line) { std::cerr << "      " << line << '\n'; };
+  // Names are checked before minutes of simulation.
+  const auto lab_names = reproduce::lab_test_names(po.lab_tests, campaign_test(reproduce::campaign_file(po)));
+
+  announce("statistics: the paper's Table 3 through calbench's response-surface engine, eq. (11)");
+  const auto stats = reproduce::paper_statistics(paper, opt.data, opt.seed);
+  auto json = to_json(paper, stats, opt);
+  json["stages"] = nlohmann::json::array();
+  for (const char* s : stage_names)
+    if (has(s)) json["stages"].push_back(s);
+  for (const char* k : {"lab", "campaign", "verification", "report"}) json[k] = nullptr;
   write_file_atomically(fs::path(opt.out) / "paper_statistics.json", json.dump(2) + "\n");
+
+  std::vector<fs::path> lab_dirs;
+  if (has("lab")) {
+    announce("lab: " + std::to_string(lab_names.size()) + " single-particle tests" + (opt.quick ? " at --quick" : ""));
+    json["lab"] = reproduce::run_lab_stage(po, lab_names);
+  }
+  // The report shows every lab result there is, also from an earlier reproduce.
+  for (const auto& n : lab_names)
+    if (fs::exists(fs::path(opt.out) / "lab" / n / "result.json")) lab_dirs.push_back(fs::path(opt.out) / "lab" / n);
+  if (has("campaign")) {
+    announce("campaign: " + reproduce::campaign_file(po) + " into " + (fs::path(opt.out) / "campaign").string());
+    json["campaign"] = reproduce::run_campaign_stage(po);
+  }
+  if (has("verification")) {
+    announce("verification: analysis, optimum and verification runs");
+    json["verification"] = reproduce::run_verification_stage(po);
+  }
+  if (has("report")) {
+    announce("report: " + (fs::path(opt.out) / "report.html").string());
+    json["report"] = reproduce::run_report_stage(po, lab_dirs);
+  }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  json["wall_seconds"] = seconds;
+
+  const auto text = summary_text(paper, stats) + stages_text(paper, json);
+  write_file_atomically(fs::path(opt.out) / "summary.txt", text);
+  write_file_atomically(fs::path(opt.out) / "reproduce.json", json.dump(2) + "\n");
   if (opt.json)
     std::cout << json.dump(2) << '\n';
   else
     std::cout << text << "\nWrote " << (fs::path(opt.out) / "summary.txt").string() << " and "
-              << (fs::path(opt.out) / "paper_statistics.json").string() << " in " << fixed(seconds, 1) << " s.\n";
+              << (fs::path(opt.out) / "reproduce.json").string() << " in " << fixed(seconds, 1) << " s.\n";
+  if (!json["report"].is_null() && json["report"]["error"].get<std::string>().empty())
+    std::cerr << "The report is " << json["report"]["html"].get<std::string>()
+              << (json["report"]["pdf"].is_null() ? std::string() : " and " + json["report"]["pdf"].get<std::string>())
+              << '\n';
+
+  // A stage that failed is an error of the whole command, once everything that could be written is.
+  std::string failed;
+  for (const char* k : {"campaign", "verification", "report"})
+    if (!json[k].is_null() && !json[k]["error"].get<std::string>().empty()) failed += std::string(failed.empty() ? "" : ", ") + k;
+  if (!json["lab"].is_null() && json["lab"]["failed"].get<int>() > 0)
+    failed += std::string(failed.empty() ? "" : ", ") + "lab (" + std::to_string(json["lab"]["failed"].get<int>()) + " tests)";
+  if (!failed.empty())
+    throw std::runtime_error("reproduce: stages failed: " + failed + "; see " + (fs::path(opt.out) / "summary.txt").string() +
+                             ". Run the same command again to continue.");
 }
 
 void add(CLI::App& root) {
   static Options opt;
   auto* cmd = root.add_subcommand(
-      "reproduce", "Run the paper end to end on the embedded default data and write a summary (main job)");
-  cmd->add_option("--out", opt.out, "Folder for the results")->capture_default_str();
+      "reproduce", "Run the paper end to end on the embedded default data: statistics, lab tests, the repose "
+                   "campaign, verification and the report (main job)");
+  cmd->add_option("--out", opt.out, "Folder for the results (a second run continues in it)")->capture_default_str();
   cmd->add_option("--data", opt.data, "Folder with edited copies of data/cotton_stalk (default: embedded)");
-  cmd->add_flag("--quick", opt.quick, "Lowest fidelity, for tests (the statistics stage is the same)");
+  cmd->add_flag("--quick", opt.quick, "Lowest fidelity: lab tests at --quick, the campaign's _quick variant (minutes)");
   cmd->add_flag("--json", opt.json, "Print the results as JSON instead of the summary");
-  cmd->add_option("--seed", opt.seed, "Seed of the optimiser's starts")->capture_default_str();
+  cmd->add_option("--seed", opt.seed, "Seed of the optimiser's starts and the lab tests' base seed")->capture_default_str();
+  cmd->add_option("--stages", opt.stages, "Only these stages (statistics always runs): statistics, lab, campaign, "
+                                          "verification, report")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"statistics", "lab", "campaign", "verification", "report"}));
+  cmd->add_option("--campaign", opt.campaign, "Campaign file instead of the embedded " +
+                                                  std::string(reproduce::default_campaign) + " (or " +
+                                                  reproduce::quick_campaign + " with --quick)");
+  cmd->add_option("--lab-tests", opt.lab_tests, "Lab tests to run (default: every registered test but the campaign's; "
+                                                "`none` for none)")
+      ->delimiter(',')
+      ->each([](const std::string&) { opt.lab_tests_given = true; });
+  cmd->add_option("--jobs", opt.jobs, "Campaign runs at once (default: cores / threads per run)")->check(CLI::Range(1, 256));
+  cmd->add_option("--threads", opt.threads, "OpenMP threads of each lab test")->capture_default_str()->check(CLI::Range(1, 256));
+  cmd->add_flag("--no-pdf", opt.no_pdf, "No PDF of the report");
+  cmd->add_flag("--no-progress", opt.no_progress, "No progress lines of the lab tests and the campaign runner");
   cmd->callback([] { run(opt); });
 }
 
