@@ -37,6 +37,13 @@ StalkOnSteel read_stalk_on_steel(const config::Table& root) {
     throw std::invalid_argument(particle.where("level") + ": key 'particle.level': " + e.what());
   }
   s.random_size = particle.boolean("random_size", true);
+  // The size law of 2.2.2 (0.5 to 1 times) is the template's; these keys let a study (the gap
+  // diagnosis's size-distribution effect, bench/gap/effects/) change it without another template.
+  s.stalk.size_law.min_factor = particle.number_in("size_min_factor", 0.05, 1.0, s.stalk.size_law.min_factor);
+  s.stalk.size_law.max_factor = particle.number_in("size_max_factor", 0.05, 2.0, s.stalk.size_law.max_factor);
+  if (s.stalk.size_law.min_factor > s.stalk.size_law.max_factor)
+    throw std::invalid_argument(particle.where("size_min_factor") +
+                                ": key 'particle.size_min_factor': expected at most particle.size_max_factor");
 
   const auto material = root.table("material");
   s.youngs_modulus_factor = material.number_in("youngs_modulus_factor", 1e-6, 1.0, 1.0);
@@ -54,8 +61,11 @@ StalkOnSteel read_stalk_on_steel(const config::Table& root) {
   s.stalk_steel.restitution = contact.number_in("restitution", 0.01, 1.0, t1.stalk_steel_restitution);
   s.stalk_steel.sliding_friction = contact.number_in("sliding_friction", 0.0, 10.0, t1.stalk_steel_static_friction);
   s.stalk_steel.rolling_friction = contact.number_in("rolling_friction", 0.0, 1.0, t1.stalk_steel_rolling_friction);
-  for (const char* axis : {"normal", "damping", "tangential", "rolling"}) {
-    const std::string name = contact.string(axis);
+  // Cohesion is not in the paper's model (Hertz-Mindlin no slip): "none" unless a study (e.g. the
+  // moisture of 22-36 % of section 2.1) switches on JKR with a surface energy.
+  s.stalk_steel.surface_energy = contact.number_in("surface_energy", 0.0, 1e3, 0.0);
+  for (const char* axis : {"normal", "damping", "tangential", "rolling", "cohesion"}) {
+    const std::string name = std::string(axis) == "cohesion" ? contact.string(axis, "none") : contact.string(axis);
     try {
       dem::contact::select_model(s.law, axis, name);
     } catch (const std::invalid_argument& e) {
@@ -118,7 +128,8 @@ nlohmann::json StalkOnSteel::inputs() const {
           {"stalk_steel",
            {{"restitution", stalk_steel.restitution},
             {"sliding_friction", stalk_steel.sliding_friction},
-            {"rolling_friction", stalk_steel.rolling_friction}}},
+            {"rolling_friction", stalk_steel.rolling_friction},
+            {"surface_energy", stalk_steel.surface_energy}}},
           {"contact_law", law.describe()},
           {"time_step_fraction", time_step_fraction}};
 }

@@ -23,12 +23,14 @@ namespace calbench::lab {
 
 /// One stalk particle, the steel plate and their contact, read from the config tables (the same
 /// keys as the restitution test's, so one override file serves all plate tests):
-///   [particle]  template (file or embedded name), level, random_size
+///   [particle]  template (file or embedded name), level, random_size; size_min_factor,
+///               size_max_factor (the template's size law unless set)
 ///   [material]  particle_density, particle_youngs_modulus, particle_poisson_ratio, plate_density,
 ///               plate_youngs_modulus, plate_poisson_ratio: Table 1 unless set; youngs_modulus_factor
 ///               (multiplies the stalk's E: the time-scale knob)
 ///   [contact]   restitution, sliding_friction, rolling_friction (stalk-steel, Table 1 unless set);
-///               normal, damping, tangential, rolling (model names, dem/contact/);
+///               normal, damping, tangential, rolling, cohesion (model names, dem/contact/; cohesion
+///               "none" unless set); surface_energy (JKR gamma of the stalk-steel pair, 0 unless set);
 ///               time_step_fraction (of the Rayleigh time of the smallest sphere)
 /// Material 0 is the stalk, material 1 the steel.
 struct StalkOnSteel {

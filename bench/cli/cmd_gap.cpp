@@ -1,0 +1,216 @@
+// `calbench gap ...`: the sim-to-real gap diagnosis (issue 8): the effects catalogue, the
+// observables, synthetic measurements with a withheld effect, and where a measurement set departs
+// from the simulations.
+#include <unistd.h>
+
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "bench/cli/command.hpp"
+#include "bench/gap/effect.hpp"
+#include "bench/gap/measurements.hpp"
+#include "bench/gap/observables.hpp"
+#include "bench/gap/synth.hpp"
+#include "bench/gap/where.hpp"
+#include "bench/lab/lab_test.hpp"
+
+namespace calbench::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A scratch folder for lab-test runs that must not be left beside the output (their result.json
+// records the overrides, i.e. the withheld effect), removed when it goes out of scope.
+class ScratchFolder {
+ public:
+  explicit ScratchFolder(const std::string& label)
+      : path_(fs::temp_directory_path() / ("calbench-" + label + "-" + std::to_string(::getpid()))) {
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~ScratchFolder() {
+    std::error_code ignored;
+    fs::remove_all(path_, ignored);
+  }
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+void print_effects(bool json) {
+  if (json) {
+    std::cout << gap::effects_json().dump(2) << '\n';
+    return;
+  }
+  for (const auto& e : gap::effects()) {
+    const auto& p = e.parameter;
+    std::cout << e.name << " [" << e.stage << "]: " << e.summary << "\n  " << p.name;
+    if (p.is_choice()) {
+      std::cout << " one of";
+      for (const auto& c : p.choices) std::cout << ' ' << c;
+      std::cout << ", neutral " << std::get<std::string>(p.neutral);
+    } else {
+      std::cout << " [" << p.unit << "] in [" << p.low << ", " << p.high << "], neutral " << std::get<double>(p.neutral);
+    }
+    std::cout << "; tests:";
+    for (const auto& t : e.tests) std::cout << ' ' << t;
+    std::cout << '\n';
+  }
+}
+
+void print_observables(bool json) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& s : gap::observable_catalogue()) {
+    if (json) {
+      out.push_back({{"test", s.test},
+                     {"name", s.name},
+                     {"unit", s.unit},
+                     {"meaning", s.meaning},
+                     {"headline", s.headline},
+                     {"curve", s.curve},
+                     {"simulated", s.read != nullptr},
+                     {"missing", s.missing}});
+      continue;
+    }
+    std::cout << s.test << '.' << s.name << " [" << s.unit << "]" << (s.headline ? " (headline)" : "") << ": "
+              << s.meaning << '\n';
+    if (!s.read) std::cout << "    not simulated: " << s.missing << '\n';
+  }
+  if (json) std::cout << out.dump(2) << '\n';
+}
+
+struct SynthArgs {
+  std::vector<std::string> effects, tests;
+  std::string out, keep_runs;
+  gap::SynthOptions options;
+};
+
+void synth(SynthArgs& a) {
+  for (const auto& e : a.effects) a.options.effects.push_back(gap::parse_effect_assignment(e));
+  a.options.tests = a.tests;
+  std::optional<ScratchFolder> scratch;
+  if (a.keep_runs.empty()) {
+    scratch.emplace("gap-synth");
+    a.options.runs = scratch->path();
+  } else {
+    a.options.runs = a.keep_runs;
+  }
+  a.options.show_progress = true;
+  const auto result = gap::synthesise(a.options);
+  write_file_atomically(a.out, gap::format_measurements(result.measurements, gap::synth_header(a.options, result)));
+  std::cout << "wrote " << a.out << ": " << result.measurements.measurements.size() << " measurements from "
+            << result.results.size() << " lab tests";
+  if (!result.missing.empty()) std::cout << " (" << result.missing.size() << " observables not simulated)";
+  std::cout << '\n';
+}
+
+struct DiagnoseArgs {
+  std::string measurements, results, keep_runs;
+  std::vector<std::string> tests;
+  bool json = false, quick = false;
+  std::uint64_t seed = 1;
+  int threads = 1;
+};
+
+void diagnose(const DiagnoseArgs& a) {
+  const auto measured = a.measurements == "paper" ? gap::paper_measurements() : gap::read_measurements(a.measurements);
+  std::map<std::string, nlohmann::json> results;
+  std::vector<std::string> tests;
+  for (const auto& m : measured.measurements)
+    if (std::find(tests.begin(), tests.end(), m.test) == tests.end()) tests.push_back(m.test);
+  if (!a.tests.empty()) {
+    std::vector<std::string> chosen;
+    for (const auto& t : tests)
+      if (std::find(a.tests.begin(), a.tests.end(), t) != a.tests.end()) chosen.push_back(t);
+    tests = chosen;
+  }
+  if (!a.results.empty()) {
+    for (const auto& t : tests) {
+      const fs::path file = fs::path(a.results) / t / "result.json";
+      if (fs::exists(file)) results[t] = nlohmann::json::parse(read_file(file));
+    }
+  } else {
+    std::optional<ScratchFolder> scratch;
+    fs::path runs = a.keep_runs;
+    if (runs.empty()) {
+      scratch.emplace("gap-diagnose");
+      runs = scratch->path();
+    }
+    std::vector<std::string> registered;
+    for (const auto& t : lab::lab_tests()) registered.push_back(t.name);
+    for (const auto& t : tests) {
+      if (std::find(registered.begin(), registered.end(), t) == registered.end()) continue;
+      lab::LabRunOptions run;
+      run.out = runs / t;
+      run.seed = a.seed;
+      run.quick = a.quick;
+      run.threads = a.threads;
+      results[t] = lab::run_lab_test(t, run);
+    }
+  }
+  const auto report = gap::locate_gap(measured, results);
+  if (a.json)
+    std::cout << gap::where_json(report).dump(2) << '\n';
+  else
+    std::cout << "measurements: " << measured.source << "\n\n" << gap::where_table(report);
+}
+
+void add(CLI::App& root) {
+  auto& g = group(root, "gap", "Sim-to-real gap: effects the baseline leaves out, synthetic data, diagnosis");
+
+  static bool effects_json = false;
+  auto* effects = g.add_subcommand("effects", "List the catalogue of switchable effects (bench/gap/effects/)");
+  effects->add_flag("--json", effects_json, "Print [{name, stage, parameter, neutral, range, tests}] as JSON");
+  effects->callback([] { print_effects(effects_json); });
+
+  static bool observables_json = false;
+  auto* observables =
+      g.add_subcommand("observables", "List the observables a measurement file may hold, and which are simulated");
+  observables->add_flag("--json", observables_json, "Print as JSON");
+  observables->callback([] { print_observables(observables_json); });
+
+  static SynthArgs s;
+  auto* sy = g.add_subcommand("synth", "Make measurements with hidden effects switched on, with measurement noise");
+  sy->footer("Runs the lab tests with the effects' config overrides, reads their observables and adds noise: "
+             "sd = the simulation's replicate sd (else --relative-sd x |value|), mean = simulated + N(0, sd^2/n). "
+             "The file written does not name the effects.");
+  sy->add_option("--effect", s.effects, "NAME=VALUE of an effect to switch on (repeatable; none: a control)");
+  sy->add_option("--tests", s.tests, "Lab tests to run (default: all)")->delimiter(',');
+  sy->add_option("--seed", s.options.seed, "Seed of the simulations and the noise")->capture_default_str();
+  sy->add_option("--out", s.out, "Measurement file to write (TOML)")->required();
+  sy->add_flag("--quick", s.options.quick, "Lowest fidelity of every lab test");
+  sy->add_option("--threads", s.options.threads, "OpenMP threads per simulation")->capture_default_str()
+      ->check(CLI::Range(1, 256));
+  sy->add_option("--repeats", s.options.repeats, "n: physical repeats each synthetic mean stands for")
+      ->capture_default_str()->check(CLI::Range(1, 100000));
+  sy->add_option("--relative-sd", s.options.relative_sd, "sd / |value| where the simulation gives no spread")
+      ->capture_default_str()->check(CLI::Range(0.0, 10.0));
+  sy->add_option("--keep-runs", s.keep_runs, "Keep the lab-test runs in this folder (they name the effects)");
+  sy->callback([] { synth(s); });
+
+  static DiagnoseArgs d;
+  auto* di = g.add_subcommand("diagnose", "Where the measurements depart from the simulations (residuals, implausibility)");
+  di->footer("MEASUREMENTS is a measurement file (bench/gap/measurements.hpp) or 'paper' for the paper's own. "
+             "Without --results the measured lab tests are run at the baseline (--quick, --seed). "
+             "Prints standardised residuals z per observable and max |z| per test (implausible above 3); "
+             "--json prints {\"where\": [...], \"missing\": [...]}. Which effect and how far: not yet.");
+  di->add_option("MEASUREMENTS", d.measurements, "Measurement file, or 'paper'")->required();
+  di->add_option("--results", d.results, "Folder of lab-test outputs, DIR/TEST/result.json, instead of running them");
+  di->add_option("--tests", d.tests, "Only these tests")->delimiter(',');
+  di->add_flag("--quick", d.quick, "Run the baseline at the lowest fidelity");
+  di->add_option("--seed", d.seed, "Seed of the baseline runs")->capture_default_str();
+  di->add_option("--threads", d.threads, "OpenMP threads per simulation")->capture_default_str()
+      ->check(CLI::Range(1, 256));
+  di->add_option("--keep-runs", d.keep_runs, "Keep the baseline runs in this folder");
+  di->add_flag("--json", d.json, "Print JSON");
+  di->callback([] { diagnose(d); });
+}
+
+const CommandRegistration registration{62, add};
+
+}  // namespace
+}  // namespace calbench::cli

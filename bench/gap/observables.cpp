@@ -1,0 +1,195 @@
+#include "bench/gap/observables.hpp"
+
+#include <cmath>
+#include <initializer_list>
+#include <numeric>
+
+namespace calbench::gap {
+namespace {
+
+using nlohmann::json;
+
+const json* at(const json& j, std::initializer_list<const char*> path) {
+  const json* p = &j;
+  for (const char* k : path) {
+    if (!p->is_object() || !p->contains(k)) return nullptr;
+    p = &(*p)[k];
+  }
+  return p;
+}
+
+std::optional<SimulatedValue> summary_at(const json& result, std::initializer_list<const char*> path,
+                                         const std::string& source) {
+  const json* s = at(result, path);
+  return s ? from_summary(*s, source) : std::nullopt;
+}
+
+std::optional<SimulatedValue> of_samples(const std::vector<double>& v, const std::string& source) {
+  if (v.empty()) return std::nullopt;
+  SimulatedValue out;
+  out.n = static_cast<int>(v.size());
+  out.value = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+  out.source = source;
+  if (v.size() > 1) {
+    double ss = 0.0;
+    for (double x : v) ss += (x - out.value) * (x - out.value);
+    out.sd = std::sqrt(ss / static_cast<double>(v.size() - 1));
+    out.standard_error = *out.sd / std::sqrt(static_cast<double>(v.size()));
+  }
+  return out;
+}
+
+std::optional<SimulatedValue> headline(const json& r) {
+  // The top level of result.json is the summary of the test's samples (lab_test.cpp).
+  return from_summary(r, "mean, sd, n of samples");
+}
+
+// A fit's coefficient and its own standard error (the pooled rolling fit of eq. 9).
+std::optional<SimulatedValue> fit_value(const json& r, const char* key, const char* se_key) {
+  const json* fit = at(r, {"details", "fit"});
+  if (!fit || !fit->contains(key) || !(*fit)[key].is_number()) return std::nullopt;
+  SimulatedValue out;
+  out.value = (*fit)[key].get<double>();
+  if (se_key && fit->contains(se_key) && (*fit)[se_key].is_number()) out.standard_error = (*fit)[se_key].get<double>();
+  out.n = fit->contains("n") ? (*fit)["n"].get<int>() : 0;
+  out.source = std::string("details.fit.") + key;
+  return out;
+}
+
+// One view's angle (or one side of it) over the repeats of a repose run: details.repeats[k].views[i]
+// with direction `direction`; side "" for the view's angle, "left"/"right" for one side.
+std::optional<SimulatedValue> repose_view(const json& r, const std::string& direction, const std::string& side) {
+  const json* repeats = at(r, {"details", "repeats"});
+  if (!repeats || !repeats->is_array()) return std::nullopt;
+  std::vector<double> v;
+  for (const auto& rep : *repeats) {
+    if (!rep.contains("views")) continue;
+    for (const auto& view : rep["views"]) {
+      if (view.value("direction", "") != direction) continue;
+      const json& j = side.empty() ? view : view.value(side, json::object());
+      if (j.contains("angle_deg") && j["angle_deg"].is_number()) v.push_back(j["angle_deg"].get<double>());
+    }
+  }
+  return of_samples(v, "details.repeats[].views[" + direction + "]" + (side.empty() ? "" : "." + side) + ".angle_deg");
+}
+
+const std::string no_pile_scale =
+    "repose result.json gives pile_height_px per view but neither the pixel scale nor a height in metres of the imaged "
+    "pile; needs details.repeats[].views[].pile_height_m";
+
+std::vector<ObservableSpec> make_catalogue() {
+  std::vector<ObservableSpec> c;
+  auto add = [&](ObservableSpec s) { c.push_back(std::move(s)); };
+  // 2.3.1 density
+  add({"density", "particle_density", "kg/m^3", "particle density by immersion, rho = m / V (2.3.1)", true, false,
+       headline, ""});
+  add({"density", "bulk_density", "kg/m^3", "bulk density of stalks poured into a container (ours, not in the paper)",
+       false, false, [](const json& r) { return summary_at(r, {"details", "bulk_density"}, "details.bulk_density"); },
+       ""});
+  // 2.3.2 compression
+  add({"compression", "youngs_modulus", "Pa", "Young's modulus by plate compression, eq. (6) (2.3.2)", true, false,
+       headline, ""});
+  add({"compression", "poisson_ratio", "1", "Poisson's ratio by plate compression, eq. (6) (2.3.2)", false, false,
+       [](const json& r) { return summary_at(r, {"details", "poisson_ratio"}, "details.poisson_ratio"); }, ""});
+  add({"compression", "force_displacement", "N", "shape of the force-displacement curve (2.3.2)", false, true, nullptr,
+       "the compression result.json has no force-displacement curve to compare a shape with"});
+  // 2.3.3 restitution
+  add({"restitution", "restitution", "1", "stalk-steel restitution from the filmed drop, eq. (7) (2.3.3)", true, false,
+       headline, ""});
+  add({"restitution", "velocity_ratio", "1", "rebound over impact speed V_i / V_0 seen by the camera (2.3.3)", false,
+       false,
+       [](const json& r) { return summary_at(r, {"details", "camera_velocity_ratio"}, "details.camera_velocity_ratio"); },
+       ""});
+  add({"restitution", "rebound_angular_velocity", "rad/s", "angular velocity of the stalk after the rebound", false,
+       false, nullptr,
+       "restitution result.json has no camera-measured angular velocity (only the true rotation share of the rebound "
+       "energy); needs details.camera_rebound_angular_velocity"});
+  // 2.3.4 incline
+  add({"incline", "static_friction", "1", "stalk-steel static friction mu_s = tan(gamma), eq. (8) (2.3.4)", true,
+       false, headline, ""});
+  add({"incline", "slip_angle", "deg", "plate angle gamma at which the stalk began to slide (2.3.4)", false, false,
+       [](const json& r) { return summary_at(r, {"details", "slip_angle_deg"}, "details.slip_angle_deg"); }, ""});
+  // 2.3.5 rolling
+  add({"rolling", "rolling_friction", "1",
+       "stalk-steel rolling friction mu_r: the slope of C_f against cot(theta), eq. (9) (2.3.5)", true, false, headline,
+       ""});
+  add({"rolling", "intercept", "1", "intercept of the C_f - cot(theta) line of eq. (9) (0 for the paper's model)",
+       false, false, [](const json& r) { return fit_value(r, "intercept", "intercept_standard_error"); }, ""});
+  add({"rolling", "linearity", "1", "R^2 of the C_f - cot(theta) line of eq. (9)", false, false,
+       [](const json& r) { return fit_value(r, "r2", nullptr); }, ""});
+  // 2.4 repose
+  add({"repose", "angle", "deg", "angle of repose, mean of the +X and +Y views (2.4.1)", true, false, headline, ""});
+  add({"repose", "angle_x", "deg", "angle of repose of the +X view", false, false,
+       [](const json& r) { return repose_view(r, "+X", ""); }, ""});
+  add({"repose", "angle_y", "deg", "angle of repose of the +Y view", false, false,
+       [](const json& r) { return repose_view(r, "+Y", ""); }, ""});
+  add({"repose", "left_angle_x", "deg", "one-sided angle, left flank of the +X view (Figure 6f)", false, false,
+       [](const json& r) { return repose_view(r, "+X", "left"); }, ""});
+  add({"repose", "right_angle_x", "deg", "one-sided angle, right flank of the +X view", false, false,
+       [](const json& r) { return repose_view(r, "+X", "right"); }, ""});
+  add({"repose", "left_angle_y", "deg", "one-sided angle, left flank of the +Y view", false, false,
+       [](const json& r) { return repose_view(r, "+Y", "left"); }, ""});
+  add({"repose", "right_angle_y", "deg", "one-sided angle, right flank of the +Y view", false, false,
+       [](const json& r) { return repose_view(r, "+Y", "right"); }, ""});
+  add({"repose", "pile_height", "m", "height of the pile above the chassis, from the images", false, false, nullptr,
+       no_pile_scale});
+  add({"repose", "base_radius", "m", "radius of the pile's base on the chassis, from the images", false, false,
+       nullptr, "repose result.json has no base radius; needs details.repeats[].views[].base_radius_m"});
+  add({"repose", "profile", "m", "pile profile: height against radius (CSV radius_m,height_m)", false, true, nullptr,
+       "repose result.json has no surface profile; needs a profile CSV artefact (radius_m,height_m) per view"});
+  return c;
+}
+
+}  // namespace
+
+std::optional<SimulatedValue> from_summary(const json& s, const std::string& source) {
+  if (!s.is_object() || !s.contains("mean") || !s["mean"].is_number()) return std::nullopt;
+  SimulatedValue out;
+  out.value = s["mean"].get<double>();
+  out.n = s.contains("n") && s["n"].is_number() ? s["n"].get<int>() : 0;
+  if (s.contains("sd") && s["sd"].is_number()) out.sd = s["sd"].get<double>();
+  if (s.contains("standard_error") && s["standard_error"].is_number())
+    out.standard_error = s["standard_error"].get<double>();
+  else if (out.sd && out.n > 0)
+    out.standard_error = *out.sd / std::sqrt(static_cast<double>(out.n));
+  out.source = source;
+  return out;
+}
+
+const std::vector<ObservableSpec>& observable_catalogue() {
+  static const std::vector<ObservableSpec> catalogue = make_catalogue();
+  return catalogue;
+}
+
+std::vector<std::string> observable_tests() {
+  std::vector<std::string> out;
+  for (const auto& s : observable_catalogue())
+    if (out.empty() || out.back() != s.test) out.push_back(s.test);
+  return out;
+}
+
+const ObservableSpec* find_observable(const std::string& test, const std::string& name) {
+  for (const auto& s : observable_catalogue())
+    if (s.test == test && s.name == name) return &s;
+  return nullptr;
+}
+
+std::vector<SimulatedObservable> simulated_observables(const json& result) {
+  const std::string test = result.value("test", "");
+  std::vector<SimulatedObservable> out;
+  for (const auto& s : observable_catalogue()) {
+    if (s.test != test) continue;
+    SimulatedObservable o;
+    o.spec = &s;
+    if (!s.read) {
+      o.missing = s.missing;
+    } else {
+      o.value = s.read(result);
+      if (!o.value) o.missing = "not in this result.json";
+    }
+    out.push_back(std::move(o));
+  }
+  return out;
+}
+
+}  // namespace calbench::gap

@@ -1,0 +1,94 @@
+// `calbench gap effects | observables | synth | diagnose` (bench/cli/cmd_gap.cpp).
+#include <catch2/catch.hpp>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "bench/gap/measurements.hpp"
+#include "tests/support/run_command.hpp"
+
+using namespace calbench;
+using calbench::test::run_calbench;
+using calbench::test::TemporaryFolder;
+using Catch::Matchers::Contains;
+
+namespace {
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+TEST_CASE("gap effects --json lists each effect's name, stage, parameter, neutral value, range and tests", "[cli]") {
+  const auto r = run_calbench("gap effects --json");
+  REQUIRE(r.status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  REQUIRE(j.is_array());
+  bool found = false;
+  for (const auto& e : j) {
+    if (e["name"] != "moisture_cohesion") continue;
+    found = true;
+    CHECK(e["stage"] == "contact");
+    CHECK(e["parameter"] == "surface_energy");
+    CHECK(e["neutral"] == 0.0);
+    CHECK(e["range"] == nlohmann::json::array({0.0, 0.5}));
+    CHECK(e["tests"] == nlohmann::json::array({"rolling", "incline"}));
+  }
+  CHECK(found);
+  const auto human = run_calbench("gap effects");
+  CHECK(human.status == 0);
+  CHECK_THAT(human.out, Contains("rolling_model [contact]") && Contains("one of cdt epsd"));
+  CHECK_THAT(run_calbench("gap observables").out, Contains("repose.pile_height [m]") && Contains("not simulated"));
+}
+
+TEST_CASE("gap synth writes a measurement file that does not name its effect, and a control diagnoses consistent",
+          "[cli]") {
+  TemporaryFolder folder;
+  const auto hidden = folder.path / "hidden.toml";
+  const auto r = run_calbench("gap synth --tests incline --quick --seed 2 --effect tilt_rate=3 --out \"" +
+                              hidden.string() + "\"");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const std::string text = slurp(hidden);
+  CHECK_THAT(text, !Contains("tilt") && !Contains("plate."));
+  const auto set = gap::read_measurements(hidden);
+  const auto* mu = set.find("incline", "static_friction");
+  REQUIRE(mu);
+  CHECK(mu->n == 20);
+  CHECK(mu->sd);
+  CHECK(set.find("incline", "slip_angle"));
+
+  const auto control = folder.path / "control.toml";
+  REQUIRE(run_calbench("gap synth --tests incline --quick --seed 2 --out \"" + control.string() + "\"").status == 0);
+  // Same seed, same simulation: only the hidden effect separates the two files.
+  CHECK(gap::read_measurements(control).find("incline", "static_friction")->mean != mu->mean);
+  const auto d = run_calbench("gap diagnose \"" + control.string() + "\" --quick --seed 2 --json");
+  INFO(d.err);
+  REQUIRE(d.status == 0);
+  const auto j = nlohmann::json::parse(d.out);
+  REQUIRE(j["where"].size() == 1);
+  CHECK(j["where"][0]["test"] == "incline");
+  CHECK(j["where"][0]["implausible"] == false);  // the control: noise of sd/sqrt(20) against its own model
+  CHECK(!j.contains("ranking"));
+}
+
+TEST_CASE("gap diagnose compares the paper's measurements with given results and names what it cannot compare",
+          "[cli]") {
+  TemporaryFolder folder;
+  std::filesystem::create_directories(folder.path / "repose");
+  std::ofstream(folder.path / "repose" / "result.json")
+      << R"({"test": "repose", "mean": 30.0, "sd": 1.0, "n": 2, "standard_error": 0.7071067811865476})";
+  const auto r = run_calbench("gap diagnose paper --results \"" + folder.path.string() + "\"");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.out, Contains("repose") && Contains("26.45") && Contains("IMPLAUSIBLE"));
+  CHECK_THAT(r.out, Contains("compression.youngs_modulus") && Contains("incline.static_friction"));
+  const auto bad = run_calbench("gap synth --effect wet=1 --out x.toml", {folder.path.string()});
+  CHECK(bad.status == 2);
+  CHECK_THAT(bad.err, Contains("no effect called 'wet'"));
+}
