@@ -66,12 +66,13 @@ WhereReport locate_gap(const MeasurementSet& measured, const std::map<std::strin
       if (!res.measured_standard_error && !res.simulated_standard_error)
         res.note = "no uncertainty on either side";
       else if (!res.measured_standard_error)
-        res.note = "measurement has no sd: simulation's spread only";
+        res.note = "measurement has no sd: |z| is an upper bound, not counted";
       else if (!res.simulated_standard_error)
         res.note = "simulation has no spread (one repeat): measurement's only";
       if (variance > 0.0) {
         res.z = (res.measured - res.simulated) / std::sqrt(variance);
-        if (!gap.implausibility || std::abs(*res.z) > *gap.implausibility) {
+        res.counted = res.measured_standard_error.has_value();
+        if (res.counted && (!gap.implausibility || std::abs(*res.z) > *gap.implausibility)) {
           gap.implausibility = std::abs(*res.z);
           gap.worst = res.observable;
         }
@@ -97,6 +98,7 @@ nlohmann::json where_json(const WhereReport& report) {
                            {"measured_standard_error", optional_json(r.measured_standard_error)},
                            {"simulated_standard_error", optional_json(r.simulated_standard_error)},
                            {"z", optional_json(r.z)},
+                           {"counted", r.counted},
                            {"note", r.note}});
     where.push_back({{"test", t.test},
                      {"implausibility", optional_json(t.implausibility)},
@@ -120,14 +122,16 @@ std::string where_table(const WhereReport& report) {
     for (const auto& r : t.residuals) {
       std::snprintf(line, sizeof line, "%-12s %-18s %12.5g %12.5g %10s %10s %8s  %s\n", t.test.c_str(),
                     r.observable.c_str(), r.measured, r.simulated, cell(r.measured_standard_error, "%.3g").c_str(),
-                    cell(r.simulated_standard_error, "%.3g").c_str(), cell(r.z, "%+.2f").c_str(), r.note.c_str());
+                    cell(r.simulated_standard_error, "%.3g").c_str(),
+                    (cell(r.z, "%+.2f") + (r.z && !r.counted ? "*" : "")).c_str(), r.note.c_str());
       out << line;
     }
   }
+  out << "(* not counted: the measurement has no sd)\n";
   out << "\nimplausibility per test (max |z|; implausible above " << implausibility_cutoff << "):\n";
   for (const auto& t : report.tests) {
     std::snprintf(line, sizeof line, "  %-12s %8s  %s\n", t.test.c_str(), cell(t.implausibility, "%.2f").c_str(),
-                  !t.implausibility ? "undetermined (no uncertainty)"
+                  !t.implausibility ? "undetermined (no measured sd)"
                   : t.implausible() ? ("IMPLAUSIBLE (worst: " + t.worst + ")").c_str()
                                     : "consistent");
     out << line;

@@ -10,7 +10,11 @@
 // contributes none (the residual says so); with neither, z is undefined. No model-discrepancy term
 // is added: the point is to find the discrepancy.
 //
-// Per test, the implausibility is I = max |z| over its observables (the maximum form of Vernon,
+// A measurement without an sd (most of the paper's Table 1: single values) has an unknown, not a
+// zero, uncertainty: its z then only bounds |z| from above and is not counted in the implausibility
+// (otherwise a simulation's tiny replicate spread would make any 1 % bias "implausible").
+//
+// Per test, the implausibility is I = max |z| over its counted observables (the maximum form of Vernon,
 // Goldstein & Bower 2010, "Galaxy formation: a Bayesian uncertainty analysis"), and the test is
 // implausible when I > 3 (Pukelsheim's three-sigma rule, which holds for any unimodal distribution
 // at 95 %). The Mahalanobis form would need the covariance between a test's observables (its
@@ -33,13 +37,14 @@ struct Residual {
   double measured = 0.0, simulated = 0.0;
   std::optional<double> measured_standard_error, simulated_standard_error;
   std::optional<double> z;
+  bool counted = false;  ///< z enters the implausibility (the measurement has an sd)
   std::string note;  ///< what limits the comparison, e.g. "no sd in the measurement"
 };
 
 struct TestGap {
   std::string test;
   std::vector<Residual> residuals;
-  std::optional<double> implausibility;  ///< max |z|; none if no residual has a z
+  std::optional<double> implausibility;  ///< max |z| over counted residuals; none if none is counted
   std::string worst;                     ///< observable with the largest |z|
   bool implausible() const { return implausibility && *implausibility > implausibility_cutoff; }
 };

@@ -172,16 +172,22 @@ TEST_CASE("Standardised residuals combine both standard errors, and a test is im
   REQUIRE(re.residuals.size() == 2);
   CHECK(*re.residuals[0].z == Approx(-4.0 / 2.0));  // sqrt(1 + 3) = 2
   CHECK(*re.residuals[1].z == Approx((40.0 - 32.0) / 1.0));  // angle_x: se of 31, 33 is 1
+  // No sd in the measurement: an upper bound on |z|, left out of the implausibility.
   CHECK_THAT(re.residuals[1].note, Contains("measurement has no sd"));
-  CHECK(*re.implausibility == Approx(8.0));
-  CHECK(re.worst == "angle_x");
+  CHECK(re.residuals[0].counted);
+  CHECK(!re.residuals[1].counted);
+  CHECK(*re.implausibility == Approx(2.0));
+  CHECK(re.worst == "angle");
+  CHECK(!re.implausible());
   REQUIRE(report.missing.size() == 1);
   CHECK_THAT(report.missing[0], Contains("compression.youngs_modulus") && Contains("no simulation of this test"));
 
   const auto j = gap::where_json(report);
   CHECK(j["where"].size() == 2);
-  CHECK(j["where"][1]["implausible"] == true);
+  CHECK(j["where"][0]["implausible"] == true);
+  CHECK(j["where"][1]["implausible"] == false);
+  CHECK(j["where"][1]["residuals"][1]["counted"] == false);
   CHECK(j["cutoff"] == 3.0);
   CHECK(!j.contains("ranking"));
-  CHECK_THAT(gap::where_table(report), Contains("IMPLAUSIBLE (worst: angle_x)"));
+  CHECK_THAT(gap::where_table(report), Contains("IMPLAUSIBLE (worst: static_friction)") && Contains("+8.00*"));
 }
