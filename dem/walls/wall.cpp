@@ -81,10 +81,12 @@ std::optional<WallContact> closest_contact(const Wall& wall, int element, const 
     const double clamped_axial = std::clamp(axial, cylinder->axial_min, cylinder->axial_max);
     const Vec3 surface = cylinder->axis_point + clamped_axial * cylinder->axis + cylinder->radius * outward;
     if (clamped_axial == axial) {
-      // Beside the wall: distance measured radially, one-sided like an infinite plane.
-      const double gap = cylinder->particles_inside ? cylinder->radius - rho : rho - cylinder->radius;
+      // Beside the wall: distance measured radially; one-sided like an infinite plane, or for a
+      // two-sided shell from whichever side the centre is on.
+      const bool inside = cylinder->two_sided ? rho < cylinder->radius : cylinder->particles_inside;
+      const double gap = inside ? cylinder->radius - rho : rho - cylinder->radius;
       if (gap >= radius + margin) return std::nullopt;
-      found = WallContact{radius - gap, cylinder->particles_inside ? Vec3(-outward) : outward, surface};
+      found = WallContact{radius - gap, inside ? Vec3(-outward) : outward, surface};
     } else {
       found = from_point(p, surface, radius, margin);  // beyond an open end: the rim edge
     }

@@ -27,12 +27,20 @@ struct Plane {
 
 /// A circular cylinder around the axis through `axis_point` along unit `axis`, between the axial
 /// coordinates [axial_min, axial_max]; particles live inside (a container) or outside (a rod).
+/// One-sided like an infinite plane: a sphere whose centre crossed the surface is still pushed
+/// back to its side, so nothing tunnels out of a container.
+/// `two_sided` makes it a thin shell instead (a tube lifted out of a pile, with particles inside
+/// and outside it): a sphere is pushed away from the surface on the side its centre is, with the
+/// plane's overlap radius - |rho - radius| beside the wall and the rim circle's distance beyond
+/// an end; `particles_inside` is then ignored. The price of two sides is that a centre pushed
+/// across the surface (overlap > radius) changes side, as for a bounded plane or a mesh.
 struct Cylinder {
   Vec3 axis_point = Vec3::Zero();
   Vec3 axis = Vec3::UnitZ();
   double radius = 0.05;  ///< [m]
   double axial_min = -infinite, axial_max = infinite;  ///< [m]
   bool particles_inside = true;
+  bool two_sided = false;
 };
 
 /// Triangles sharing vertices; two-sided. A sphere touches a mesh at one point, its deepest
