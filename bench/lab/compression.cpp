@@ -49,6 +49,8 @@ CompressionResult run_compression(const CompressionTest& test) {
     throw std::invalid_argument("compression: strain = " + std::to_string(test.strain) + ", expected in (0, 0.5)");
   if (!(test.loading_transits > 0.0) || !(test.time_step_fraction > 0.0) || test.records < 3)
     throw std::invalid_argument("compression: loading_transits and time_step_fraction must be positive and records >= 3");
+  if (!(test.fit_from >= 0.0 && test.fit_from < test.fit_to && test.fit_to <= 1.0))
+    throw std::invalid_argument("compression: expected 0 <= fit_from < fit_to <= 1");
   const auto start_clock = std::chrono::steady_clock::now();
   namespace dm = dem::material;
   dm::PairTable table;
@@ -63,29 +65,50 @@ CompressionResult run_compression(const CompressionTest& test) {
   // A testing machine's loads dwarf the stalk's weight (0.5 g against hundreds of newtons).
   sim.set_gravity(Vec3::Zero());
   const auto& stalk = test.stalk;
-  const auto body = dem::bond::add_bonded_stalk(sim, stalk, 0, test.bond, Vec3::Zero());
+  const auto body = dem::bond::add_bonded_stalk(sim, stalk, 0, test.bond, Vec3::Zero(), test.orientation);
   const auto& s = sim.spheres();
   const std::size_t first = body.first_sphere, count = body.sphere_count;
 
-  double bottom = INFINITY, top = -INFINITY, rim = 0.0;
+  // Space: where the plates go. Cylinder frame (the stalk's own, the rigid drift of its centroid
+  // taken out): which spheres are the ends and the rim, and the rim's radial position.
+  const dem::Quaternion to_cylinder = test.orientation.conjugate();
+  auto centroid = [&] {
+    Vec3 c = Vec3::Zero();
+    for (std::size_t i = first; i < first + count; ++i) c += s.position[i];
+    return Vec3(c / static_cast<double>(count));
+  };
+  const Vec3 centroid0 = centroid();
+  std::vector<Vec3> local(count);
+  auto to_local = [&] {
+    const Vec3 drift = centroid() - centroid0;
+    for (std::size_t i = first; i < first + count; ++i)
+      local[i - first] = to_cylinder * (s.position[i] - drift) + stalk.mass.centre;
+  };
+  to_local();
+  double bottom = INFINITY, top = -INFINITY, rim = 0.0, foot = INFINITY, head = -INFINITY;
   for (std::size_t i = first; i < first + count; ++i) {
     bottom = std::min(bottom, s.position[i].z() - s.radius[i]);
     top = std::max(top, s.position[i].z() + s.radius[i]);
+    foot = std::min(foot, local[i - first].z() - s.radius[i]);
+    head = std::max(head, local[i - first].z() + s.radius[i]);
   }
   const double l0 = top - bottom, d0 = stalk.diameter, area = M_PI * d0 * d0 / 4.0;
-  // The spheres that touch each plate, and the outermost ones of the middle half.
+  const double own_length = head - foot, middle = 0.5 * (head + foot);
+  // The spheres that touch each end face, and the outermost ones of the middle half.
   std::vector<std::size_t> lower, upper, outer;
-  const double touch = 1e-9 * l0;
+  const double touch = 1e-9 * own_length;
   for (std::size_t i = first; i < first + count; ++i) {
-    if (s.position[i].z() - s.radius[i] <= bottom + touch) lower.push_back(i);
-    if (s.position[i].z() + s.radius[i] >= top - touch) upper.push_back(i);
-    if (std::abs(s.position[i].z() - 0.5 * (top + bottom)) <= 0.25 * l0)
-      rim = std::max(rim, std::hypot(s.position[i].x(), s.position[i].y()));
+    const Vec3& p = local[i - first];
+    if (p.z() - s.radius[i] <= foot + touch) lower.push_back(i);
+    if (p.z() + s.radius[i] >= head - touch) upper.push_back(i);
+    if (std::abs(p.z() - middle) <= 0.25 * own_length) rim = std::max(rim, std::hypot(p.x(), p.y()));
   }
-  for (std::size_t i = first; i < first + count; ++i)
-    if (rim > 1e-3 * d0 && std::abs(s.position[i].z() - 0.5 * (top + bottom)) <= 0.25 * l0 &&
-        std::hypot(s.position[i].x(), s.position[i].y()) >= rim - 1e-9 * d0)
+  for (std::size_t i = first; i < first + count; ++i) {
+    const Vec3& p = local[i - first];
+    if (rim > 1e-3 * d0 && std::abs(p.z() - middle) <= 0.25 * own_length && std::hypot(p.x(), p.y()) >= rim - 1e-9 * d0)
       outer.push_back(i);
+  }
+  // The gauge is measured along the plates' normal, as the camera beside the machine sees it.
   auto mean_z = [&](const std::vector<std::size_t>& set) {
     double z = 0.0;
     for (auto i : set) z += s.position[i].z();
@@ -93,7 +116,7 @@ CompressionResult run_compression(const CompressionTest& test) {
   };
   auto mean_radius = [&] {
     double r = 0.0;
-    for (auto i : outer) r += std::hypot(s.position[i].x(), s.position[i].y());
+    for (auto i : outer) r += std::hypot(local[i - first].x(), local[i - first].y());
     return outer.empty() ? NAN : r / static_cast<double>(outer.size());
   };
   const double gauge0 = mean_z(upper) - mean_z(lower), radius0 = mean_radius();
@@ -115,6 +138,8 @@ CompressionResult run_compression(const CompressionTest& test) {
   r.time_step = dt;
   r.rayleigh_time = rayleigh;
   r.bonds = sim.bonds().size();
+  r.initial_length = l0;
+  r.gauge_length = gauge0;
   double work = 0.0, last_displacement = 0.0, last_force = 0.0;
   std::size_t done = 0;
   while (done < steps) {
@@ -126,7 +151,10 @@ CompressionResult run_compression(const CompressionTest& test) {
     work += 0.5 * (force + last_force) * (displacement - last_displacement);
     last_displacement = displacement;
     last_force = force;
-    r.curve.push_back({displacement, gauge0 - (mean_z(upper) - mean_z(lower)), 2.0 * (mean_radius() - radius0), force});
+    to_local();
+    r.curve.push_back({displacement, gauge0 - (mean_z(upper) - mean_z(lower)), 2.0 * (mean_radius() - radius0), force,
+                       sim.kinetic_energy(), work});
+    r.peak_force = std::max(r.peak_force, force);
   }
   r.steps = done;
   r.final_force = last_force;
@@ -136,7 +164,7 @@ CompressionResult run_compression(const CompressionTest& test) {
 
   std::vector<double> plate_dl, specimen_dl, diameter, force;
   for (const auto& p : r.curve)
-    if (p.plate_displacement >= test.fit_from * travel) {
+    if (p.plate_displacement >= test.fit_from * travel && p.plate_displacement <= test.fit_to * travel * (1.0 + 1e-12)) {
       plate_dl.push_back(p.plate_displacement);
       specimen_dl.push_back(p.specimen_shortening);
       diameter.push_back(p.diameter_change);

@@ -23,13 +23,17 @@
 //  - Quasi-statics: the kinetic energy of the stalk over the work the plates did, at the end.
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
+
+#include "bench/config/strict_toml.hpp"
 
 #include "calibration/rsm/polynomial.hpp"
 #include "dem/bond/parallel_bond.hpp"
 #include "dem/material/material.hpp"
 #include "dem/particle/stalk.hpp"
+#include "dem/vector.hpp"
 
 namespace calbench::lab {
 
@@ -51,6 +55,11 @@ struct CompressionTest {
   /// from a random kick at 4.8 times the step this fraction gives).
   double time_step_fraction = 0.5;
   double fit_from = 0.5;            ///< [1] the slope is fitted from this fraction of the strain
+  double fit_to = 1.0;              ///< [1] ... to this one (below 1: the initial part of a long loading)
+  /// The stalk turned by this (cylinder frame -> space) before the plates are put to its lowest
+  /// and highest points: a tilted axis stands for end faces cut out of parallel. The end and rim
+  /// sphere sets are chosen in the cylinder frame, and dd is measured there.
+  dem::Quaternion orientation = dem::Quaternion::Identity();
   int records = 200;                ///< samples of the loading curve
   int threads = 1;
 };
@@ -60,6 +69,8 @@ struct CompressionPoint {
   double specimen_shortening;    ///< [m]
   double diameter_change;        ///< [m] > 0 when the stalk bulges
   double force;                  ///< [N] mean of the two plates
+  double kinetic_energy;         ///< [J] of the stalk
+  double work;                   ///< [J] done by the plates so far (trapezoidal F d(dl))
 };
 
 struct CompressionResult {
@@ -68,6 +79,9 @@ struct CompressionResult {
   double specimen_youngs_modulus;  ///< [Pa] eq. (6), slope against the stalk's own shortening
   double poisson_ratio;            ///< [1] eq. (6), against the stalk's own shortening; NaN if none
   double final_force;              ///< [N]
+  double peak_force;               ///< [N] largest recorded
+  double initial_length;           ///< [m] l0, plate to plate
+  double gauge_length;             ///< [m] between the end spheres' mean centres
   double kinetic_energy_ratio;     ///< [1] kinetic energy over the plates' work, at the end
   double time_step;                ///< [s]
   double rayleigh_time;            ///< [s] of the smallest sphere (EDEM's bound)
@@ -129,4 +143,38 @@ struct BondRecord {
 /// there is no such table.
 BondRecord load_bond_record(const std::string& path_or_embedded);
 
+/// `calbench run compression` (bench/lab/compression_test.cpp, config data/lab/compression.toml):
+/// the test above over repeats, at a plate speed scaled up from the paper's 5 mm/min, with a
+/// sweep of plate speeds to show that the result no longer depends on it.
+namespace compression {
+
+struct Settings {
+  CompressionTest base;            ///< the specimen at its level, the bond, the scaled materials
+  BondRecord record;               ///< what the template's [bond] table says (before overrides)
+  std::string template_name, level;
+  int repeats = 20;                ///< 2.3.2: 20
+  double tilt_max = 0.0;           ///< [rad] axis tilted uniformly within this cone, rolled at random
+  double youngs_modulus_factor = 1.0;  ///< [1] bonds and every material's E times this
+  double displacement = 4e-3;      ///< [m] of the upper plate (2.3.2: 4 mm)
+  double plate_speed = 1.0;        ///< [m/s] (2.3.2: 5 mm/min)
+  double fit_from_strain = 0.0, fit_to_strain = 0.0;  ///< [1] window of the slope, eq. (6)
+  std::vector<double> sweep_speeds;  ///< [m/s] rate sweep, run to the end of the fit window
+};
+
+/// Reads data/lab/compression.toml's keys; throws std::invalid_argument naming the key.
+Settings read_settings(const config::Table& root);
+
+/// The axis tilt and roll of a repeat, drawn from `seed`.
+struct Pose {
+  double tilt = 0.0, roll = 0.0;  ///< [rad]
+  dem::Quaternion orientation() const;
+};
+Pose draw_pose(const Settings& settings, std::uint64_t seed);
+
+/// One run of the test at `pose`: plate `speed` [m/s] down by `displacement` [m], E fitted over the
+/// settings' window. Its E and forces are those of the scaled model (divide by the factor).
+CompressionResult run_at(const Settings& settings, const Pose& pose, double speed, double displacement,
+                         int threads);
+
+}  // namespace compression
 }  // namespace calbench::lab
