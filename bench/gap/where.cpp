@@ -127,7 +127,10 @@ std::string where_table(const WhereReport& report) {
       out << line;
     }
   }
-  out << "(* not counted: the measurement has no sd)\n";
+  bool uncounted = false;
+  for (const auto& t : report.tests)
+    for (const auto& r : t.residuals) uncounted = uncounted || (r.z && !r.counted);
+  if (uncounted) out << "(* not counted: the measurement has no sd)\n";
   out << "\nimplausibility per test (max |z|; implausible above " << implausibility_cutoff << "):\n";
   for (const auto& t : report.tests) {
     std::snprintf(line, sizeof line, "  %-12s %8s  %s\n", t.test.c_str(), cell(t.implausibility, "%.2f").c_str(),

@@ -73,7 +73,7 @@ std::string cheapest(const gap::Effect& e) {
 const std::map<std::string, std::string> strong{
     {"moisture_cohesion", "0.01"},   {"rolling_model", "epsd"},      {"shape_level", "1"},
     {"size_distribution", "0.95"},   {"tilt_rate", "4"},             {"drop_height", "2"},
-    {"camera_axis_offset", "15"},
+    {"camera_axis_offset", "15"},    {"image_threshold", "64"},
 };
 
 void check_neutral(const gap::Effect& e) {
@@ -172,7 +172,8 @@ TEST_CASE("Effect values are checked against their parameter, errors naming effe
 
 // One case per effect (a few seconds each at --quick); the first checks that none is left out.
 const std::vector<std::string> run_checked{"moisture_cohesion", "rolling_model", "shape_level", "size_distribution",
-                                           "tilt_rate",         "drop_height",   "camera_axis_offset"};
+                                           "tilt_rate",         "drop_height",   "camera_axis_offset",
+                                           "image_threshold"};
 
 TEST_CASE("Every effect on a test other than repose has a neutral-run case below", "[unit]") {
   std::vector<std::string> expected;
@@ -203,6 +204,9 @@ TEST_CASE("Drop height factor 1 reproduces the restitution test exactly", "[phys
 }
 TEST_CASE("Camera axis offset 0 reproduces the restitution test exactly", "[physics]") {
   check_neutral(gap::find_effect("camera_axis_offset"));
+}
+TEST_CASE("Otsu's threshold set explicitly reproduces the restitution test exactly", "[physics]") {
+  check_neutral(gap::find_effect("image_threshold"));
 }
 
 TEST_CASE("Repose-only effects at their neutral values reproduce a quick repose pile exactly", "[slow]") {
