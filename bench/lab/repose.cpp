@@ -132,12 +132,20 @@ dem::walls::Wall cylinder_container(const Setup& s, int steel) {
 }
 
 /// The cylinder while it is lifted: stalks are then on both sides of it, and the one-sided
-/// cylinder of dem/walls would pull those outside it in, so it becomes two-sided triangle meshes
-/// (as the paper's imported Solidworks model). A sphere is tested against every triangle of a mesh
-/// it is near, so the tube is split into `cylinder_sectors` meshes of a few facets each; the price
-/// is that a sphere within ~sqrt(2 r overlap) (a fraction of a mm) of a seam touches both
-/// neighbours, a ridge along each seam. Facets are tangent to the circle at their middles.
+/// container would pull those outside it in. "two_sided": the exact cylinder as a thin shell
+/// (dem/walls Cylinder::two_sided), one contact test per sphere and no seam.
+/// "mesh": two-sided triangle meshes (as the paper's imported Solidworks model). A sphere is tested
+/// against every triangle of a mesh it is near, so the tube is split into `cylinder_sectors` meshes
+/// of a few facets each; the price is that a sphere within ~sqrt(2 r overlap) (a fraction of a mm)
+/// of a seam touches both neighbours, a ridge along each seam. Facets are tangent to the circle at
+/// their middles.
 std::vector<dem::walls::Wall> cylinder_tube(const Setup& s, int steel) {
+  if (s.lifted_cylinder == "two_sided") {
+    dem::walls::Wall wall = cylinder_container(s, steel);
+    std::get<dem::walls::Cylinder>(wall.shape).two_sided = true;
+    wall.motion.start_time = 0.0;  // the caller sets it
+    return {wall};
+  }
   const int n = s.cylinder_facets, per = n / s.cylinder_sectors;
   const double r = 0.5 * s.cylinder_diameter / std::cos(M_PI / n);
   std::vector<dem::walls::Wall> walls;
@@ -198,6 +206,7 @@ Setup read_setup(const config::Table& c) {
     throw std::invalid_argument(a.where("cylinder_sectors") + ": key 'apparatus.cylinder_sectors': expected a divisor "
                                 "of apparatus.cylinder_facets (" + std::to_string(s.cylinder_facets) + "), got " +
                                 std::to_string(s.cylinder_sectors));
+  s.lifted_cylinder = a.choice("lifted_cylinder", {"two_sided", "mesh"}, "two_sided");
   s.lift_speed = a.number_in("lift_speed", 1e-4, 10.0);
   s.chassis = a.choice("chassis", {"paved", "none"}, "paved");
   s.chassis_diameter = a.number_in("chassis_diameter", s.cylinder_diameter, 20.0);

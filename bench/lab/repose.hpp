@@ -36,6 +36,7 @@ struct Setup {
   int count = 0;
   // apparatus
   double cylinder_diameter = 0.1, cylinder_height = 0.2, lift_speed = 0.05;
+  std::string lifted_cylinder = "two_sided";  ///< "two_sided" exact shell | "mesh" of cylinder_sectors meshes
   int cylinder_facets = 96, cylinder_sectors = 12;
   std::string chassis = "paved";
   double chassis_diameter = 0.34;

@@ -73,6 +73,16 @@ TEST_CASE("A repose config value out of range is an error naming the key", "[uni
   auto view = default_document();
   view.set("views.directions=[\"+Z\"]");
   CHECK_THROWS_WITH(repose::read_setup(view.root()), Catch::Contains("views.directions"));
+  auto tube = default_document();
+  tube.set("apparatus.lifted_cylinder=cone");
+  CHECK_THROWS_WITH(repose::read_setup(tube.root()), Catch::Contains("apparatus.lifted_cylinder"));
+}
+
+TEST_CASE("The repose apparatus lifts the exact two-sided cylinder by default, the sectored mesh on request", "[unit]") {
+  CHECK(repose::read_setup(default_document().root()).lifted_cylinder == "two_sided");
+  auto doc = default_document();
+  doc.set("apparatus.lifted_cylinder=mesh");
+  CHECK(repose::read_setup(doc.root()).lifted_cylinder == "mesh");
 }
 
 TEST_CASE("The geometric angle of a cone of spheres is the cone's angle, off-centre too", "[unit]") {
