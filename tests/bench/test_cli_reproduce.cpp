@@ -12,7 +12,7 @@ using calbench::test::TemporaryFolder;
 
 TEST_CASE("calbench reproduce reproduces every number of Table 4, its fit statistics and eq. (10)", "[cli]") {
   TemporaryFolder dir;
-  const auto r = run_calbench("reproduce --quick --json --out " + dir.path.string());
+  const auto r = run_calbench("reproduce --stages statistics --json --out " + dir.path.string());
   REQUIRE(r.status == 0);
   const auto j = nlohmann::json::parse(r.out);
   int table4 = 0, fit = 0, eq10 = 0;
@@ -29,13 +29,17 @@ TEST_CASE("calbench reproduce reproduces every number of Table 4, its fit statis
   CHECK(eq10 == 10);
   CHECK(std::filesystem::exists(dir.path / "summary.txt"));
   CHECK(std::filesystem::exists(dir.path / "paper_statistics.json"));
+  // Only the statistics stage ran: the simulation stages are there as keys, and null.
+  CHECK(j["stages"] == nlohmann::json::array({"statistics"}));
+  for (const char* stage : {"lab", "campaign", "verification", "report"}) CHECK(j[stage].is_null());
+  CHECK_FALSE(std::filesystem::exists(dir.path / "campaign"));
 }
 
 TEST_CASE("calbench reproduce reports the paper's Figure 9 minimum as a difference, not a match", "[cli]") {
   // The X1 curve of eq. (10) at X2 = X3 = 0 has its minimum at -b1 / (2 b11) = -0.888 in coded units;
   // the paper prints -0.899 (its minimum value, 24.94, agrees). Pinned so the finding cannot drift.
   TemporaryFolder dir;
-  const auto r = run_calbench("reproduce --json --out " + dir.path.string());
+  const auto r = run_calbench("reproduce --stages statistics --json --out " + dir.path.string());
   REQUIRE(r.status == 0);
   const auto j = nlohmann::json::parse(r.out);
   bool seen = false;
