@@ -16,7 +16,9 @@
 //
 // A dead worker: Open MPI (4.1, Debian 12) ends the whole job when a rank dies. Rows the job left
 // `running` (that worker's run, and the other workers' runs in flight) go back to `pending` on the
-// next start, as after a killed serial runner; done rows are never run again.
+// next start, as after a killed serial runner; done rows are never run again. (Do not start the job
+// with `mpirun --enable-recovery`: without ULFM, MPI cannot tell rank 0 that a worker died, and it
+// would wait for that worker's run for ever.)
 //
 // Messages (MPI_CHAR, JSON text): worker -> 0 `ready` once at start, then a `result` after each run;
 // 0 -> worker `work` {run_id, out, response, args} or `stop`. Ranks wait by polling with short
