@@ -126,9 +126,11 @@ std::string summary_text(const paper::PaperData& paper, const reproduce::PaperSt
   return os.str();
 }
 
-std::string stage_value(const nlohmann::json& j, const char* key, int decimals) {
+std::string stage_value(const nlohmann::json& j, const char* key, int significant) {
   if (!j.contains(key) || !j[key].is_number()) return "-";
-  return fixed(j[key].get<double>(), decimals);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", significant, j[key].get<double>());
+  return buf;
 }
 
 std::string stages_text(const paper::PaperData& paper, const nlohmann::json& j) {
