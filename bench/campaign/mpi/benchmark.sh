@@ -45,13 +45,14 @@ model = "linear"
 TOML
 
 mpirun=(mpirun --allow-run-as-root --oversubscribe --bind-to none)
-measure() {  # name, command...
-  local name=$1; shift
+measure() {  # name, extra calibrate options ("" for none), launcher and program...
+  local name=$1 extra=$2; shift 2
   local load_before load_after
   load_before=$(cut -d' ' -f1 /proc/loadavg)
   local t0 t1
   t0=$(date +%s.%N)
-  "$@" calibrate "$work/bench.toml" --out "$work/$name" --json --no-progress > "$work/$name.json" 2> "$work/$name.err" ||
+  # shellcheck disable=SC2086
+  "$@" calibrate "$work/bench.toml" --out "$work/$name" --json --no-progress $extra > "$work/$name.json" 2> "$work/$name.err" ||
     { echo "benchmark: $name failed:" >&2; cat "$work/$name.err" >&2; exit 1; }
   t1=$(date +%s.%N)
   load_after=$(cut -d' ' -f1 /proc/loadavg)
@@ -67,9 +68,9 @@ PY
 }
 
 {
-  measure serial "$calbench" --jobs 1
-  measure mpi_1w "${mpirun[@]}" -np 2 "$calbench"
-  measure mpi_2w "${mpirun[@]}" -np 3 "$calbench"
+  measure serial "--jobs 1" "$calbench"
+  measure mpi_1w "" "${mpirun[@]}" -np 2 "$calbench"
+  measure mpi_2w "" "${mpirun[@]}" -np 3 "$calbench"
 } > "$work/results.jsonl"
 
 python3 - "$work/results.jsonl" "$(nproc)" <<'PY'
