@@ -83,6 +83,8 @@ for r in rows.values():
           f"{r['runs_per_hour']:8.0f} {r['load_before']:8.2f} / {r['load_after']:<6.2f}")
 s, one, two = rows["serial"]["runs_per_hour"], rows["mpi_1w"]["runs_per_hour"], rows["mpi_2w"]["runs_per_hour"]
 print(f"speed-up of 2 workers over serial: {two / s:.2f}; parallel efficiency E = R2 / (2 R1) = {two / (2 * s):.2f}")
-print(f"MPI with 1 worker against serial: {one / s:.2f} of its throughput")
-print(json.dumps({"rows": list(rows.values()), "speedup": two / s, "efficiency": two / (2 * s)}))
+print(f"MPI with 1 worker against serial: {one / s:.2f} of its throughput; 2 workers against 1 worker: "
+      f"{two / one:.2f}, E = {two / (2 * one):.2f}")
+print(json.dumps({"rows": list(rows.values()), "speedup": two / s, "efficiency": two / (2 * s),
+                  "efficiency_vs_one_worker": two / (2 * one)}))
 PY
