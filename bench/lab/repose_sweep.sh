@@ -5,13 +5,14 @@
 # 26.45 +- 0.57 deg, EDEM 26.36 deg). Each point is `calbench run repose` with some --set overrides,
 # run once per seed, one thread per run and at most JOBS runs at once.
 #
-#   bench/lab/repose_sweep.sh [-x CALBENCH] [-o OUT] [-j JOBS] [-s "1 2 3"] [-p POINTS] [LABEL...]
+#   bench/lab/repose_sweep.sh [-x CALBENCH] [-o OUT] [-j JOBS] [-s "1 2 3"] [-p POINTS] [-n] [LABEL...]
 #
 # POINTS: a file of lines `label  --set key=value ...` (# comments; words split at blanks, a bare
 # word is a TOML string: --set apparatus.chassis=none); without it the points below.
 # LABELs pick some of the points. OUT gets one folder per run (result.json, artefacts, stderr,
 # time.txt) and two CSV files: runs.csv (one line per run) and summary.csv (mean and sd per point).
-# A run that is already done in OUT (its result.json exists) is not run again.
+# A run that is already done in OUT (its result.json exists) is not run again; -n runs nothing and
+# only collects the runs found in OUT (e.g. after sweeps of several seed lists into one OUT).
 set -euo pipefail
 
 calbench=${CALBENCH:-calbench}
@@ -19,14 +20,16 @@ out=repose_sweep
 jobs=2
 seeds="1 2"
 points_file=""
-while getopts "x:o:j:s:p:h" option; do
+collect_only=false
+while getopts "x:o:j:s:p:nh" option; do
   case $option in
     x) calbench=$OPTARG ;;
     o) out=$OPTARG ;;
     j) jobs=$OPTARG ;;
     s) seeds=$OPTARG ;;
     p) points_file=$OPTARG ;;
-    *) sed -n '2,15p' "$0"; exit 2 ;;
+    n) collect_only=true ;;
+    *) sed -n '2,17p' "$0"; exit 2 ;;
   esac
 done
 shift $((OPTIND - 1))
@@ -50,7 +53,7 @@ if [[ $# -gt 0 ]]; then
   points=$(while read -r label rest; do if [[ $wanted == *" $label "* ]]; then echo "$label $rest"; fi; done <<<"$points")
 fi
 [[ -n $points ]] || { echo "repose_sweep: no point selected" >&2; exit 2; }
-command -v "$calbench" >/dev/null || { echo "repose_sweep: no calbench at '$calbench' (-x)" >&2; exit 2; }
+$collect_only || command -v "$calbench" >/dev/null || { echo "repose_sweep: no calbench at '$calbench' (-x)" >&2; exit 2; }
 command -v jq >/dev/null || { echo "repose_sweep: needs jq" >&2; exit 2; }
 mkdir -p "$out"
 
@@ -70,7 +73,7 @@ run_one() {  # label seed overrides...
 }
 
 # A pool of at most `jobs` runs; a line's overrides are split at blanks on purpose.
-while read -r label rest; do
+$collect_only || while read -r label rest; do
   for seed in $seeds; do
     while (($(jobs -rp | wc -l) >= jobs)); do wait -n || true; done
     # shellcheck disable=SC2086
@@ -88,10 +91,10 @@ while read -r label rest; do
     dir="$out/$label/seed$seed"
     [[ -f $dir/result.json ]] || continue
     read -r user sys real <"$dir/time.txt" || true
-    jq -r --arg label "$label" --arg cpu "$(awk -v u="${user:-0}" -v s="${sys:-0}" 'BEGIN{print u+s}')" --arg wall "${real:-}" '
+    jq -r --arg point "$label" --arg cpu "$(awk -v u="${user:-0}" -v s="${sys:-0}" 'BEGIN{print u+s}')" --arg wall "${real:-}" '
       .details.repeats[0] as $r |
-      [$label, .seed, .mean, $r.views[0].angle_deg, $r.views[1].angle_deg, $r.geometric.angle_deg,
-       $r.stalks_in_pile, $r.views[0].pile_height_px, $r.at_rest, $r.end_s, $r.steps, $r.time_step_s, $cpu, $wall]
+      [$point, .seed, .mean, $r.views[0].angle_deg, $r.views[1].angle_deg, $r.geometric.angle_deg,
+       $r.stalks_in_pile, $r.views[0].pile_height_px, $r.at_rest, $r.end_s, $r.steps, $r.time_step_s, ($cpu | tonumber), ($wall | tonumber)]
       | @csv' "$dir/result.json" >>"$runs"
   done
 done <<<"$points"
