@@ -39,14 +39,18 @@ shift $((OPTIND - 1))
 default_points=$(cat <<'EOF'
 default
 modulus_2e6        --set particles.youngs_modulus=2e6
-modulus_5e7        --set particles.youngs_modulus=5e7
 mesh_cylinder      --set apparatus.lifted_cylinder=mesh
 chassis_none       --set apparatus.chassis=none
-count_300          --set particles.count=300
-count_300_medium   --set particles.count=300 --set particles.level=medium
-lift_25mm          --set apparatus.lift_speed=0.025
+count_1000         --set particles.count=1000
+quick              --quick
+quick_modulus_1e7  --quick --set particles.youngs_modulus=1e7
+quick_modulus_5e7  --quick --set particles.youngs_modulus=5e7
 EOF
 )
+# Not in the default list because of their cost (a pile each, 1 thread): the medium level (49 spheres
+# of 2.4 mm against 4 of 5.2 mm: ~12x spheres, ~2x smaller step) ~26x a coarse pile, i.e. ~40 min CPU
+# at 700 stalks and ~7 min at --quick; the paper level ~800x. Add them as points:
+#   quick_medium  --quick --set particles.level=medium
 if [[ -n $points_file ]]; then points=$(grep -v '^\s*#' "$points_file" | grep -v '^\s*$'); else points=$default_points; fi
 if [[ $# -gt 0 ]]; then
   wanted=" $* "
