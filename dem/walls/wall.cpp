@@ -96,6 +96,10 @@ std::optional<WallContact> closest_contact(const Wall& wall, int element, const 
   }
   if (!found) return std::nullopt;
   const Vec3& c = wall.motion.rotation_centre;
+  if (!wall.rotated()) {
+    found->point = (found->point - c) + c + wall.translation;
+    return found;
+  }
   found->normal = wall.rotation * found->normal;
   found->point = wall.rotation * (found->point - c) + c + wall.translation;
   return found;

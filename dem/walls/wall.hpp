@@ -65,8 +65,12 @@ struct Wall {
   Vec3 translation = Vec3::Zero();
   Quaternion rotation = Quaternion::Identity();
 
+  /// False for the reference orientation exactly (most walls never turn): rotating by it is the
+  /// identity to the last bit, so the contact search may skip it.
+  bool rotated() const { return !rotation.vec().isZero(0.0); }
   Vec3 to_reference(const Vec3& x) const {
     const Vec3& c = motion.rotation_centre;
+    if (!rotated()) return (x - c - translation) + c;  // the same numbers without the rotation's cost
     return rotation.conjugate() * (x - c - translation) + c;
   }
   Vec3 velocity_at(const Vec3& x, double t) const {
