@@ -107,7 +107,7 @@ TEST_CASE("The Young's modulus factor is a time scale: f E at a plate sqrt(f) ti
 TEST_CASE("calbench run compression --quick writes E near the calibrated modulus, nu, the rate sweep and its files",
           "[cli]") {
   TemporaryFolder out;
-  const auto r = run_calbench("run compression --quick --json --threads 2 --out \"" + out.path.string() + "\"");
+  const auto r = run_calbench("run compression --quick --json --threads 1 --out \"" + out.path.string() + "\"");
   INFO(r.err);
   REQUIRE(r.status == 0);
   const auto j = nlohmann::json::parse(r.out);
