@@ -33,6 +33,7 @@
 
 #include "bench/campaign/analysis.hpp"
 #include "bench/campaign/runner.hpp"
+#include "bench/cli/campaign_json.hpp"
 #include "bench/cli/command.hpp"
 #include "bench/cli/rsm_json.hpp"
 
@@ -293,41 +294,8 @@ void verify_command(const Args& a) {
   cp::run_pending(folder, runner_options(a));
 
   const double target = *c.target;
-  ojson runs = ojson::array();
-  std::vector<double> y;
-  int failed = 0;
-  for (const auto& r : folder.db.runs("verification")) {
-    ojson row{{"run_id", r.run_id}, {"seed", r.seed}, {"status", r.status}};
-    if (r.response) {
-      y.push_back(*r.response);
-      row["response"] = *r.response;
-      row["relative_error"] = (*r.response - target) / target;
-    } else {
-      row["response"] = nullptr;
-      row["relative_error"] = nullptr;
-      failed += r.status == "failed";
-    }
-    runs.push_back(row);
-  }
-  ojson j{{"folder", folder.dir.string()}, {"campaign", c.name}, {"target", target}};
-  j["optimum"] = {{"factors", analysis["optimum"]["factors"]},
-                  {"coded", analysis["optimum"]["coded"]},
-                  {"predicted", analysis["optimum"]["predicted"]}};
-  j["runs"] = runs;
-  j["done"] = y.size();
-  j["failed"] = failed;
-  if (!y.empty()) {
-    const double mean = std::accumulate(y.begin(), y.end(), 0.0) / static_cast<double>(y.size());
-    double ss = 0, abs_rel = 0;
-    for (double v : y) {
-      ss += (v - mean) * (v - mean);
-      abs_rel += std::abs(v - target) / target;
-    }
-    j["mean"] = mean;
-    j["sd"] = y.size() > 1 ? ojson(std::sqrt(ss / static_cast<double>(y.size() - 1))) : ojson(nullptr);
-    j["relative_error_of_mean"] = (mean - target) / target;
-    j["mean_absolute_relative_error"] = abs_rel / static_cast<double>(y.size());
-  }
+  ojson j{{"folder", folder.dir.string()}, {"campaign", c.name}};
+  j.update(verification_json(folder, analysis));
   if (a.json) {
     std::cout << j.dump(2) << '\n';
     return;
@@ -344,7 +312,7 @@ void verify_command(const Args& a) {
       std::cout << fmt(r["response"].get<double>()) << ", relative error "
                 << fmt(100 * r["relative_error"].get<double>(), "%+.2f") << " %\n";
   }
-  if (!y.empty())
+  if (j.contains("mean"))
     std::cout << "mean " << fmt(j["mean"].get<double>()) << ", relative error of the mean "
               << fmt(100 * j["relative_error_of_mean"].get<double>(), "%+.2f") << " %, mean |relative error| "
               << fmt(100 * j["mean_absolute_relative_error"].get<double>(), "%.2f") << " %\n";
