@@ -271,10 +271,10 @@ void Simulation::evaluate(bool moved, double half_dt) {
     Vec3* force = buffer.force.data();
     Vec3* torque = buffer.torque.data();
 
-    // Interleaved fixed chunks, not halves: spheres are sorted by position, so in a settling
-    // column one half of the indices is the dense bed and the other the sparse rain above it.
-    // The assignment stays fixed (chunk c to thread c mod T), so a run repeats bit for bit.
-#pragma omp for schedule(static, 64)
+    // Halves, not interleaved chunks: chunks of 64 (meant to share a settling column's dense bed
+    // and sparse rain between the threads) measured 2x slower in 2-thread settling (compare.sh,
+    // N = 5000: 21 against 40 million particle-steps/s).
+#pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       // Everything of sphere i is loaded once and its force summed locally: the compiler cannot
       // prove that writes to force[j] leave sphere i's fields alone.
