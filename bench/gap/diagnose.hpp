@@ -1,0 +1,184 @@
+#pragma once
+// Which unmodelled effect explains the sim-to-real gap, and how far adding it closes the gap
+// (issue 8, the second half of the diagnosis; the first, *where*, is bench/gap/where.hpp).
+//
+// 1. Baseline: the measured lab tests run at the baseline (or a campaign's calibrated point), and
+//    the *where* comparison. The observables that count are those whose measurement has an sd (as
+//    in where.hpp); with z_i = (y_i - s_i) / sqrt(se_meas,i^2 + se_sim,i^2),
+//      chi2 = sum z_i^2,   rms_z = sqrt(chi2 / n).
+// 2. Signatures (bench/gap/signature.hpp): each candidate effect's tests run at a few values of its
+//    parameter with the baseline's seed.
+// 3. Re-calibration with the effect's parameter free: the predicted simulated value of each
+//    observable at theta is the baseline's plus the signature's change from its neutral value,
+//      s_i(theta) = s_i + [g_i(theta) - g_i(neutral)],   g_i piecewise linear (signature.hpp),
+//    with se_sim,i(theta) interpolated alike; chi2(theta) = sum z_i(theta)^2 is minimised over the
+//    range by a scan of 401 points in the probe coordinate (t or log t) followed by GSL's Brent
+//    minimiser on the scan's best cell. A scan first because a piecewise-linear chi2 of several
+//    observables can have several minima, which a bracketing minimiser alone would miss; Brent then
+//    finds the kink or the smooth minimum inside the cell. A discrete parameter (a choice, or
+//    shape_level's whole steps): chi2 at each probe, the smallest wins.
+// 4. Confirming run: for the `confirm` best effects (by the predicted score), the tests run again at
+//    theta* with a different seed (confirm_seed); its chi2 is gap_after, the interpolated one is kept
+//    as gap_after_predicted. Unconfirmed effects report the predicted one as gap_after.
+// 5. Score: the drop in Akaike's information criterion for one extra parameter (Akaike 1974, "A new
+//    look at the statistical model identification"; with Gaussian z, -2 log L = chi2 + const):
+//      score = Delta AIC = chi2_before - chi2_after - 2 k,   k = 1 (also for a choice: one parameter).
+//    The effect *explains* the gap when score > 0, and *significantly* when score > 10, Burnham &
+//    Anderson (2002, "Model selection and multimodel inference", section 2.6): a model 10 AIC units
+//    worse has essentially no support. Under no effect, chi2_before - chi2_after of one fitted
+//    parameter is about chi2 with 1 degree of freedom, so P(score > 10) = P(chi2_1 > 12) = 5e-4 per
+//    effect, about 0.6 % for the 11 of the catalogue together: a control almost never has one.
+//    Effects are ranked by score (confirmed or predicted), highest first.
+// 6. How far: z before and after per observable, and the totals before and after with the
+//    replicate standard error of chi2 by the delta method on the simulated values' standard errors
+//    (the measurement is held fixed: this is the uncertainty from the simulations),
+//      se(chi2) = sqrt(sum_i (2 z_i se_sim,i / sigma_i)^2),   sigma_i = sqrt(se_meas,i^2 + se_sim,i^2),
+//    and se(rms_z) = se(chi2) / (2 n rms_z).
+// 7. Verdict: "no significant gap" if no test is implausible in the where-part; otherwise the
+//    significant effects by name, or "no effect in the catalogue explains the gap".
+//
+// Runs go under DiagnoseOptions::runs: baseline/TEST, signature/EFFECT/VALUE/TEST,
+// confirm/EFFECT/VALUE/TEST, each reused when its result.json was made with the same inputs.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "bench/gap/effect.hpp"
+#include "bench/gap/measurements.hpp"
+#include "bench/gap/signature.hpp"
+#include "bench/gap/where.hpp"
+
+namespace calbench::gap {
+
+constexpr double significant_score = 10.0;
+
+/// One counted observable: the measurement and a simulated value with their standard errors.
+struct Comparand {
+  std::string test, observable;
+  double measured = 0.0, measured_se = 0.0;
+  double simulated = 0.0;
+  std::optional<double> simulated_se;
+  double sigma() const;  ///< sqrt(se_meas^2 + se_sim^2)
+  double z() const;      ///< (measured - simulated) / sigma
+};
+
+/// The counted residuals of a where-report as comparands (in its order).
+std::vector<Comparand> comparands(const WhereReport& where);
+
+/// chi2, rms z, n and the delta-method se of chi2 (and of rms z) of a set of comparands.
+struct GapTotal {
+  double chi2 = 0.0, rms_z = 0.0;
+  int n = 0;
+  double se = 0.0;        ///< of chi2
+  double rms_z_se = 0.0;  ///< of rms_z
+};
+GapTotal total_gap(const std::vector<Comparand>& comparands);
+
+/// `baseline` with the simulated values moved along `signature` to `theta` (method 3 above);
+/// observables of tests the effect does not touch are unchanged.
+std::vector<Comparand> predict(const Signature& signature, const std::vector<Comparand>& baseline,
+                               const EffectValue& theta);
+
+/// The re-calibration of one effect: the value that minimises chi2 and the predicted comparands there.
+struct Recalibration {
+  EffectValue value;
+  double chi2 = 0.0;
+  std::vector<Comparand> predicted;
+};
+Recalibration recalibrate(const Signature& signature, const std::vector<Comparand>& baseline);
+
+/// chi2_before - chi2_after - 2 (method 5).
+double aic_score(double chi2_before, double chi2_after);
+
+struct ObservableShift {
+  std::string test, observable;
+  double z_before = 0.0, z_after = 0.0;          ///< z_after: confirmed where confirmed, else predicted
+  std::optional<double> z_after_predicted;
+};
+
+struct RankedEffect {
+  std::string effect, stage, parameter, unit;
+  EffectValue value;            ///< theta*
+  double score = 0.0;
+  bool explains = false;        ///< score > 0
+  bool significant = false;     ///< score > significant_score
+  bool confirmed = false;       ///< gap_after is from a confirming run
+  GapTotal gap_before, gap_after, gap_after_predicted;
+  std::vector<ObservableShift> observables;  ///< every counted observable
+  std::vector<std::string> moved;  ///< observables the effect moves, with z before -> after
+  std::string note;                ///< e.g. "touches no measured test", or why the confirmation failed
+};
+
+/// The ranking entry of one effect from its signature (and, if given, the comparands of its
+/// confirming run at the re-calibrated value), before ranking.
+RankedEffect assess(const Signature& signature, const std::vector<Comparand>& baseline,
+                    const std::optional<std::vector<Comparand>>& confirmed = std::nullopt);
+/// Sorts by score, highest first (ties: by name).
+void rank(std::vector<RankedEffect>& ranking);
+/// Item 7 above.
+std::string verdict(const WhereReport& where, const std::vector<RankedEffect>& ranking);
+
+struct DiagnoseOptions {
+  std::vector<std::string> effects;  ///< candidate effects by name; empty: the whole catalogue
+  std::vector<std::string> tests;    ///< only these measured tests (empty: every measured one)
+  int confirm = 2;                   ///< confirming runs for the top K effects (0: none)
+  std::uint64_t seed = 1;            ///< baseline and signatures
+  std::optional<std::uint64_t> confirm_seed;  ///< default: seed + 1000
+  bool quick = false;
+  int threads = 1;
+  std::vector<double> fractions{1.0 / 3.0, 1.0};  ///< probe rule of signature.hpp
+  std::filesystem::path runs;        ///< the run cache (required)
+  /// Baseline results given instead of run (`--results`, a campaign's verification runs); tests
+  /// missing here are run. The signature's neutral probe of such a test is still run at `seed`
+  /// unless the given result came from exactly that run.
+  std::map<std::string, nlohmann::json> baseline;
+  /// Per test, a config file and --set overrides that define the baseline (a campaign's point).
+  std::map<std::string, std::string> config_files;
+  std::map<std::string, std::vector<std::string>> sets;
+  bool show_progress = false;
+  std::function<void(const std::string&)> log;  ///< progress lines ("signature tilt_rate=4 incline"), if set
+};
+
+struct Diagnosis {
+  std::string source;  ///< the measurement set's
+  WhereReport where;
+  std::map<std::string, nlohmann::json> baseline;  ///< result.json per test
+  std::vector<Comparand> counted;                  ///< the baseline comparands
+  GapTotal gap_before;
+  std::vector<Signature> signatures;
+  std::vector<RankedEffect> ranking;  ///< ranked
+  std::string verdict;
+  std::uint64_t seed = 1, confirm_seed = 1001;
+};
+
+/// The whole diagnosis, without the command line; throws std::invalid_argument for an unknown
+/// effect or test, or options.runs empty.
+Diagnosis diagnose(const MeasurementSet& measured, const DiagnoseOptions& options);
+
+/// The baseline a campaign folder (bench/campaign/) gives its test: its config file and sets, its
+/// optimum's factor values as --set overrides, and, if the database holds done verification runs at
+/// that optimum, their results merged into one result.json (samples and repeats of all runs).
+/// Throws std::invalid_argument naming the folder if it has no analysis or no optimum.
+struct CampaignBaseline {
+  std::string test;
+  std::string config_file;
+  std::vector<std::string> sets;
+  std::optional<nlohmann::json> verification;
+  int verification_runs = 0;
+  std::string summary;  ///< one line for the terminal
+};
+CampaignBaseline campaign_baseline(const std::filesystem::path& folder);
+
+/// where_json() plus {"ranking": [...], "signatures": {EFFECT: ...}, "verdict", "gap_before":
+/// {chi2, rms_z, n, se}, "seed", "confirm_seed", "significant_score"}.
+nlohmann::json diagnosis_json(const Diagnosis& diagnosis);
+/// The ranking table with the evidence, for the terminal (after where_table()).
+std::string ranking_table(const Diagnosis& diagnosis);
+
+}  // namespace calbench::gap
