@@ -1,0 +1,276 @@
+// `calbench gap validate`: the blind check of the gap diagnosis on synthetic data with a withheld
+// effect (issue 8; the rules are in bench/gap/validation.hpp). Cases can run in child processes of
+// this program (`--jobs`): each child runs one case (`--case ID`, hidden) into the same folder, and
+// the parent reads the outcome it left. The first case runs alone, so the baseline and the
+// signatures that every case shares are simulated once, not raced for.
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bench/cli/command.hpp"
+#include "bench/gap/validation.hpp"
+
+namespace calbench::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ValidateArgs {
+  gap::ValidationPlan plan;
+  std::string out, case_id;
+  int threads = 1, jobs = 1;
+  bool json = false, keep_runs = false;
+};
+
+double now_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+void progress(const std::string& line) { std::fprintf(stderr, "gap validate: %s\n", line.c_str()); }
+
+// One `calbench gap validate` per folder at a time: two would run the same cases twice.
+class FolderLock {
+ public:
+  explicit FolderLock(const fs::path& dir) {
+    const fs::path file = dir / ".lock";
+    fd_ = ::open(file.c_str(), O_CREAT | O_RDWR, 0644);
+    if (fd_ < 0) throw InputError(file.string() + ": cannot be opened for the folder's lock");
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd_);
+      throw InputError(dir.string() + ": another `calbench gap validate` is running in this folder");
+    }
+  }
+  ~FolderLock() { ::close(fd_); }
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+std::string joined(const std::vector<std::string>& list) {
+  std::string s;
+  for (const auto& x : list) s += (s.empty() ? "" : ",") + x;
+  return s;
+}
+
+// The arguments that make a child run case `id` with the parent's settings.
+std::vector<std::string> child_arguments(const ValidateArgs& a, const std::string& id) {
+  std::vector<std::string> v{"gap", "validate", "--out", a.out, "--case", id, "--seed", std::to_string(a.plan.seed),
+                             "--controls", std::to_string(a.plan.controls), "--threads", std::to_string(a.threads),
+                             "--confirm", std::to_string(a.plan.confirm), "--strengths", joined(a.plan.strengths)};
+  if (!a.plan.effects.empty()) v.insert(v.end(), {"--effects", joined(a.plan.effects)});
+  if (!a.plan.tests.empty()) v.insert(v.end(), {"--tests", joined(a.plan.tests)});
+  if (!a.plan.candidates.empty()) v.insert(v.end(), {"--candidates", joined(a.plan.candidates)});
+  if (a.plan.quick) v.push_back("--quick");
+  if (a.keep_runs) v.push_back("--keep-runs");
+  return v;
+}
+
+pid_t launch(const fs::path& exe, const std::vector<std::string>& arguments) {
+  std::vector<std::string> storage{exe.string()};
+  storage.insert(storage.end(), arguments.begin(), arguments.end());
+  std::vector<char*> argv;
+  for (auto& s : storage) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("gap validate: fork failed");
+  if (pid == 0) {
+    // The child's stdout stays out of the parent's (--json prints there); its stderr is the progress.
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (null >= 0) ::dup2(null, STDOUT_FILENO);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+std::string error_of(const fs::path& out, const std::string& id, const std::string& otherwise) {
+  const fs::path file = out / "cases" / id / "error.txt";
+  if (!fs::exists(file)) return otherwise;
+  auto text = read_file(file);
+  while (!text.empty() && text.back() == '\n') text.pop_back();
+  return text;
+}
+
+// Runs one case here; a failure is written beside it (error.txt) and returned.
+std::optional<std::string> run_here(const gap::ValidationCase& c, const gap::PlannedSuite& suite,
+                                    const gap::ValidationRunOptions& options) {
+  const fs::path error_file = options.out / "cases" / c.id / "error.txt";
+  std::error_code ignored;
+  fs::remove(error_file, ignored);
+  try {
+    gap::run_validation_case(c, suite, options);
+    return std::nullopt;
+  } catch (const std::exception& e) {
+    fs::create_directories(error_file.parent_path());
+    write_file_atomically(error_file, std::string(e.what()) + "\n");
+    return std::string(e.what());
+  }
+}
+
+void validate(ValidateArgs& a) {
+  if (a.jobs < 1) throw InputError("gap validate: expected --jobs >= 1");
+  const auto suite = gap::plan_validation(a.plan);
+  const fs::path out = a.out;
+  gap::ValidationRunOptions options;
+  options.plan = a.plan;
+  options.out = out;
+  options.threads = a.threads;
+  options.keep_runs = a.keep_runs;
+  options.log = progress;
+
+  if (!a.case_id.empty()) {  // a child of --jobs
+    const auto it = std::find_if(suite.cases.begin(), suite.cases.end(),
+                                 [&](const gap::ValidationCase& c) { return c.id == a.case_id; });
+    if (it == suite.cases.end()) throw InputError("gap validate --case: no case '" + a.case_id + "' in this plan");
+    if (const auto failure = run_here(*it, suite, options)) throw std::runtime_error(*failure);
+    return;
+  }
+
+  fs::create_directories(out);
+  FolderLock lock(out);
+  const auto plan = gap::plan_json(a.plan, suite);
+  const fs::path plan_file = out / "plan.json";
+  if (fs::exists(plan_file)) {
+    const auto old = nlohmann::json::parse(read_file(plan_file));
+    if (old.value("settings", nlohmann::json()) != plan["settings"])
+      throw InputError(plan_file.string() + ": this folder holds a validation with other settings (" +
+                       old.value("settings", nlohmann::json()).dump() + ", now " + plan["settings"].dump() +
+                       "); use another --out, or remove the folder");
+  }
+  write_file_atomically(plan_file, plan.dump(2) + "\n");
+  for (const auto& n : suite.notes) progress("note: " + n);
+
+  std::vector<const gap::ValidationCase*> pending;
+  for (const auto& c : suite.cases)
+    if (!gap::finished_case(out, c)) pending.push_back(&c);
+  progress(std::to_string(suite.cases.size()) + " cases (" + std::to_string(suite.cases.size() - pending.size()) +
+           " done before), tests " + joined(suite.tests) + ", " + std::to_string(suite.candidates.size()) +
+           " candidate effects" + (a.plan.quick ? ", --quick" : ""));
+
+  gap::FailedCases failed;
+  int finished = 0;
+  const double start = now_seconds();
+  auto report = [&](const gap::ValidationCase& c, double seconds) {
+    ++finished;
+    std::string line = "[" + std::to_string(finished) + "/" + std::to_string(pending.size()) + "] " + c.id;
+    if (const auto o = gap::finished_case(out, c)) {
+      const std::string answer = o->answer();
+      line += ": answer " + answer +
+              (c.control() ? (answer == "none" ? " (ok)" : " (false alarm)") : (answer == c.effect ? " (hit)" : " (miss)"));
+    } else {
+      line += ": FAILED: " + failed.back().second;
+    }
+    char tail[96];
+    std::snprintf(tail, sizeof tail, ", %.0f s; %.0f s in all", seconds, now_seconds() - start);
+    progress(line + tail);
+  };
+
+  std::size_t next = 0;
+  // The first pending case here and alone: it fills the shared run cache (baseline, signatures).
+  if (!pending.empty()) {
+    const double t0 = now_seconds();
+    if (const auto failure = run_here(*pending[0], suite, options)) failed.emplace_back(pending[0]->id, *failure);
+    report(*pending[0], now_seconds() - t0);
+    next = 1;
+  }
+  if (a.jobs == 1) {
+    for (; next < pending.size(); ++next) {
+      const double t0 = now_seconds();
+      if (const auto failure = run_here(*pending[next], suite, options)) failed.emplace_back(pending[next]->id, *failure);
+      report(*pending[next], now_seconds() - t0);
+    }
+  } else {
+    const fs::path exe = fs::read_symlink("/proc/self/exe");
+    std::map<pid_t, std::pair<const gap::ValidationCase*, double>> active;
+    while (next < pending.size() || !active.empty()) {
+      while (next < pending.size() && static_cast<int>(active.size()) < a.jobs) {
+        const auto* c = pending[next++];
+        active.emplace(launch(exe, child_arguments(a, c->id)), std::make_pair(c, now_seconds()));
+      }
+      int status = 0;
+      const pid_t pid = ::waitpid(-1, &status, 0);
+      if (pid < 0) {
+        if (errno == EINTR) continue;
+        throw std::runtime_error("gap validate: waitpid failed");
+      }
+      const auto it = active.find(pid);
+      if (it == active.end()) continue;
+      const auto [c, t0] = it->second;
+      active.erase(it);
+      if (!gap::finished_case(out, *c)) {
+        const std::string why = WIFEXITED(status) ? "exit status " + std::to_string(WEXITSTATUS(status)) : "killed";
+        failed.emplace_back(c->id, error_of(out, c->id, why));
+      }
+      report(*c, now_seconds() - t0);
+    }
+  }
+
+  std::vector<gap::CaseOutcome> outcomes;
+  for (const auto& c : suite.cases)
+    if (auto o = gap::finished_case(out, c)) outcomes.push_back(std::move(*o));
+  const auto scores = gap::score_validation(outcomes, suite.candidates);
+  const auto j = gap::write_validation(out, outcomes, scores, failed);
+  if (a.json)
+    std::cout << j.dump(2) << '\n';
+  else
+    std::cout << gap::validation_summary(outcomes, scores, failed) << "\nwrote " << (out / "validation.json").string()
+              << ", cases.csv, confusion.csv, confusion.png, summary.txt\n";
+  if (!failed.empty())
+    throw std::runtime_error("gap validate: " + std::to_string(failed.size()) + " case(s) failed (see " +
+                             (out / "summary.txt").string() + "); run the command again to retry them");
+}
+
+void add(CLI::App& root) {
+  auto& g = group(root, "gap", "Sim-to-real gap: effects the baseline leaves out, synthetic data, diagnosis");
+  static ValidateArgs a;
+  auto* v = g.add_subcommand("validate", "Check the diagnosis blind on synthetic data with a withheld effect");
+  v->footer(
+      "Cases: every effect touching the measured tests at two strengths (half and full way from neutral to the "
+      "farther end of its range, in log for a factor; each non-neutral choice), plus --controls cases with no effect. "
+      "Each case synthesises measurements with its own seed (gap synth) and diagnoses them blind against one shared "
+      "baseline and signature cache in DIR/runs. Scores: top-1, top-2, a confusion matrix, false alarms on the "
+      "controls, the gap removed. A case whose DIR/cases/ID/outcome.json exists is not run again. Writes "
+      "validation.json, cases.csv, confusion.csv, confusion.png, summary.txt; --json prints {\"cases\", \"top1\", "
+      "\"top2\", \"confusion\", \"false_alarms\", \"gap_removed\"}.");
+  v->add_option("--out", a.out, "Folder of the suite (resumable)")->required();
+  v->add_option("--effects", a.plan.effects, "Hidden effects (default: every effect touching the tests)")->delimiter(',');
+  v->add_option("--strengths", a.plan.strengths, "Strengths of number parameters: half, full (default: both)")
+      ->delimiter(',');
+  v->add_option("--tests", a.plan.tests, "Measured lab tests (default: every test an effect touches)")->delimiter(',');
+  v->add_option("--candidates", a.plan.candidates, "The diagnosis' candidate effects (default: the whole catalogue)")
+      ->delimiter(',');
+  v->add_option("--controls", a.plan.controls, "Cases with no effect, each its own seed")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000));
+  v->add_option("--seed", a.plan.seed, "Seed of the baseline and signatures; the cases' seeds derive from it")
+      ->capture_default_str();
+  v->add_flag("--quick", a.plan.quick, "Lowest fidelity of every lab test");
+  v->add_option("--confirm", a.plan.confirm, "Confirming runs of the top K effects per diagnosis")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 100));
+  v->add_option("--threads", a.threads, "OpenMP threads per simulation")->capture_default_str()->check(CLI::Range(1, 256));
+  v->add_option("--jobs", a.jobs, "Cases run at once, in child processes")->capture_default_str()->check(CLI::Range(1, 64));
+  v->add_flag("--keep-runs", a.keep_runs, "Keep each case's synthetic runs in DIR/synth/ID (they name the effect)");
+  v->add_flag("--json", a.json, "Print the suite's JSON");
+  v->add_option("--case", a.case_id, "Run only this case (how --jobs starts its children)")->group("");
+  v->callback([] { validate(a); });
+}
+
+const CommandRegistration registration{63, add};
+
+}  // namespace
+}  // namespace calbench::cli
