@@ -1,6 +1,6 @@
 // `calbench gap ...`: the sim-to-real gap diagnosis (issue 8): the effects catalogue, the
-// observables, synthetic measurements with a withheld effect, and where a measurement set departs
-// from the simulations.
+// observables, synthetic measurements with a withheld effect, and the diagnosis: where a
+// measurement set departs from the simulations, which effect explains it and how far.
 #include <unistd.h>
 
 #include <filesystem>
@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "bench/cli/command.hpp"
+#include "bench/gap/diagnose.hpp"
 #include "bench/gap/effect.hpp"
 #include "bench/gap/measurements.hpp"
 #include "bench/gap/observables.hpp"
@@ -109,54 +110,55 @@ void synth(SynthArgs& a) {
 }
 
 struct DiagnoseArgs {
-  std::string measurements, results, keep_runs;
-  std::vector<std::string> tests;
+  std::string measurements, results, keep_runs, campaign;
+  std::vector<std::string> tests, effects;
   bool json = false, quick = false;
   std::uint64_t seed = 1;
-  int threads = 1;
+  int threads = 1, confirm = 2;
 };
 
 void diagnose(const DiagnoseArgs& a) {
   const auto measured = a.measurements == "paper" ? gap::paper_measurements() : gap::read_measurements(a.measurements);
-  std::map<std::string, nlohmann::json> results;
-  std::vector<std::string> tests;
-  for (const auto& m : measured.measurements)
-    if (std::find(tests.begin(), tests.end(), m.test) == tests.end()) tests.push_back(m.test);
-  if (!a.tests.empty()) {
-    std::vector<std::string> chosen;
-    for (const auto& t : tests)
-      if (std::find(a.tests.begin(), a.tests.end(), t) != a.tests.end()) chosen.push_back(t);
-    tests = chosen;
+  gap::DiagnoseOptions o;
+  o.effects = a.effects;
+  o.tests = a.tests;
+  o.confirm = a.confirm;
+  o.seed = a.seed;
+  o.quick = a.quick;
+  o.threads = a.threads;
+  if (!a.json) o.log = [](const std::string& line) { std::cerr << "gap diagnose: " << line << '\n'; };
+  std::string campaign_summary;
+  if (!a.campaign.empty()) {
+    const auto b = gap::campaign_baseline(a.campaign);
+    o.sets[b.test] = b.sets;
+    if (!b.config_file.empty()) o.config_files[b.test] = b.config_file;
+    if (b.verification) o.baseline[b.test] = *b.verification;
+    campaign_summary = b.summary;
   }
   if (!a.results.empty()) {
-    for (const auto& t : tests) {
-      const fs::path file = fs::path(a.results) / t / "result.json";
-      if (fs::exists(file)) results[t] = nlohmann::json::parse(read_file(file));
-    }
-  } else {
-    std::optional<ScratchFolder> scratch;
-    fs::path runs = a.keep_runs;
-    if (runs.empty()) {
-      scratch.emplace("gap-diagnose");
-      runs = scratch->path();
-    }
-    std::vector<std::string> registered;
-    for (const auto& t : lab::lab_tests()) registered.push_back(t.name);
-    for (const auto& t : tests) {
-      if (std::find(registered.begin(), registered.end(), t) == registered.end()) continue;
-      lab::LabRunOptions run;
-      run.out = runs / t;
-      run.seed = a.seed;
-      run.quick = a.quick;
-      run.threads = a.threads;
-      results[t] = lab::run_lab_test(t, run);
+    o.run_missing_baseline = false;
+    for (const auto& m : measured.measurements) {
+      const fs::path file = fs::path(a.results) / m.test / "result.json";
+      if (!o.baseline.count(m.test) && fs::exists(file)) o.baseline[m.test] = nlohmann::json::parse(read_file(file));
     }
   }
-  const auto report = gap::locate_gap(measured, results);
-  if (a.json)
-    std::cout << gap::where_json(report).dump(2) << '\n';
-  else
-    std::cout << "measurements: " << measured.source << "\n\n" << gap::where_table(report);
+  std::optional<ScratchFolder> scratch;
+  if (a.keep_runs.empty()) {
+    scratch.emplace("gap-diagnose");
+    o.runs = scratch->path();
+  } else {
+    o.runs = a.keep_runs;
+  }
+  const auto d = gap::diagnose(measured, o);
+  if (a.json) {
+    auto j = gap::diagnosis_json(d);
+    if (!campaign_summary.empty()) j["campaign"] = campaign_summary;
+    std::cout << j.dump(2) << '\n';
+    return;
+  }
+  std::cout << "measurements: " << measured.source << '\n';
+  if (!campaign_summary.empty()) std::cout << "baseline: " << campaign_summary << '\n';
+  std::cout << '\n' << gap::where_table(d.where) << '\n' << gap::ranking_table(d);
 }
 
 void add(CLI::App& root) {
@@ -193,20 +195,31 @@ void add(CLI::App& root) {
   sy->callback([] { synth(s); });
 
   static DiagnoseArgs d;
-  auto* di = g.add_subcommand("diagnose", "Where the measurements depart from the simulations (residuals, implausibility)");
+  auto* di = g.add_subcommand("diagnose", "Where the measurements depart from the simulations, which effect explains it, how far");
   di->footer("MEASUREMENTS is a measurement file (bench/gap/measurements.hpp) or 'paper' for the paper's own. "
-             "Without --results the measured lab tests are run at the baseline (--quick, --seed). "
-             "Prints standardised residuals z per observable and max |z| per test (implausible above 3); "
-             "--json prints {\"where\": [...], \"missing\": [...]}. Which effect and how far: not yet.");
+             "Where: the measured lab tests run at the baseline (--quick, --seed; or --results, or --campaign's "
+             "calibrated point) and give z per observable and max |z| per test (implausible above 3). "
+             "Which: each candidate effect's tests run at a few values of its parameter (same seed), its parameter "
+             "is re-fitted to minimise chi2 = sum z^2, and effects are ranked by delta AIC = chi2_before - "
+             "chi2_after - 2 (significant above 10); the best --confirm effects are run again at the fitted value "
+             "with another seed. How far: z before/after per observable, chi2 and rms z with their se. "
+             "Runs are cached in --keep-runs DIR (reused by a re-run). See bench/gap/diagnose.hpp.");
   di->add_option("MEASUREMENTS", d.measurements, "Measurement file, or 'paper'")->required();
-  di->add_option("--results", d.results, "Folder of lab-test outputs, DIR/TEST/result.json, instead of running them");
+  di->add_option("--campaign", d.campaign,
+                 "Campaign folder (campaign run/calibrate/reproduce): its test's baseline is the calibrated optimum, "
+                 "and its verification runs if it has them");
+  di->add_option("--effects", d.effects, "Candidate effects (default: the whole catalogue; none: the where-part only)")->delimiter(',');
+  di->add_option("--confirm", d.confirm, "Confirming runs for the top K effects (0: none)")->capture_default_str()
+      ->check(CLI::Range(0, 1000));
+  di->add_option("--results", d.results, "Folder of lab-test outputs, DIR/TEST/result.json, as the baseline (tests without one are not run)");
   di->add_option("--tests", d.tests, "Only these tests")->delimiter(',');
-  di->add_flag("--quick", d.quick, "Run the baseline at the lowest fidelity");
-  di->add_option("--seed", d.seed, "Seed of the baseline runs")->capture_default_str();
+  di->add_flag("--quick", d.quick, "Run everything at the lowest fidelity");
+  di->add_option("--seed", d.seed, "Seed of the baseline and signature runs (confirming runs: seed + 1000)")
+      ->capture_default_str();
   di->add_option("--threads", d.threads, "OpenMP threads per simulation")->capture_default_str()
       ->check(CLI::Range(1, 256));
-  di->add_option("--keep-runs", d.keep_runs, "Keep the baseline runs in this folder");
-  di->add_flag("--json", d.json, "Print JSON");
+  di->add_option("--keep-runs", d.keep_runs, "Keep (and reuse) the runs in this folder");
+  di->add_flag("--json", d.json, "Print JSON: where, missing, cutoff, ranking, signatures, verdict, gap_before");
   di->callback([] { diagnose(d); });
 }
 

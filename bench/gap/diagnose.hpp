@@ -125,7 +125,8 @@ void rank(std::vector<RankedEffect>& ranking);
 std::string verdict(const WhereReport& where, const std::vector<RankedEffect>& ranking);
 
 struct DiagnoseOptions {
-  std::vector<std::string> effects;  ///< candidate effects by name; empty: the whole catalogue
+  /// Candidate effects by name; empty: the whole catalogue; {"none"}: no candidate (the where-part only).
+  std::vector<std::string> effects;
   std::vector<std::string> tests;    ///< only these measured tests (empty: every measured one)
   int confirm = 2;                   ///< confirming runs for the top K effects (0: none)
   std::uint64_t seed = 1;            ///< baseline and signatures
@@ -138,6 +139,8 @@ struct DiagnoseOptions {
   /// missing here are run. The signature's neutral probe of such a test is still run at `seed`
   /// unless the given result came from exactly that run.
   std::map<std::string, nlohmann::json> baseline;
+  /// false: a measured test missing from `baseline` is not run but listed as missing (`--results`).
+  bool run_missing_baseline = true;
   /// Per test, a config file and --set overrides that define the baseline (a campaign's point).
   std::map<std::string, std::string> config_files;
   std::map<std::string, std::vector<std::string>> sets;

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "bench/gap/observables.hpp"
+#include "bench/gap/signature.hpp"
 #include "bench/lab/lab_test.hpp"
 
 namespace calbench::gap {
@@ -30,7 +31,7 @@ SynthResult synthesise(const SynthOptions& o) {
     run.quick = o.quick;
     run.threads = o.threads;
     run.show_progress = o.show_progress;
-    const auto result = lab::run_lab_test(test, run);
+    const auto result = run_or_reuse(test, run);  // the run cache the diagnosis shares
     out.results[test] = result;
     for (const auto& s : simulated_observables(result)) {
       if (s.spec->curve || !s.value) {
