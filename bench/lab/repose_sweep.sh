@@ -3,7 +3,8 @@
 # level, the reduced Young's modulus and a few apparatus choices, at the paper's optimum (Liu et al.,
 # cotton stalk DEM calibration, open access, section 3.2: X1 0.45, X2 0.47, X3 0.16; physical
 # 26.45 +- 0.57 deg, EDEM 26.36 deg). Each point is `calbench run repose` with some --set overrides,
-# run once per seed, one thread per run and at most JOBS runs at once.
+# run once per seed (one pile: `repeats=1`, which a point may override), one thread per run and at most
+# JOBS runs at once.
 #
 #   bench/lab/repose_sweep.sh [-x CALBENCH] [-o OUT] [-j JOBS] [-s "1 2 3"] [-p POINTS] [-n] [LABEL...]
 #
@@ -29,7 +30,7 @@ while getopts "x:o:j:s:p:nh" option; do
     s) seeds=$OPTARG ;;
     p) points_file=$OPTARG ;;
     n) collect_only=true ;;
-    *) sed -n '2,17p' "$0"; exit 2 ;;
+    *) sed -n '2,16p' "$0"; exit 2 ;;
   esac
 done
 shift $((OPTIND - 1))
@@ -68,7 +69,7 @@ run_one() {  # label seed overrides...
   [[ -f $dir/result.json ]] && return 0
   mkdir -p "$dir"
   local started=$SECONDS
-  if { TIMEFORMAT='%U %S %R'; time "$calbench" run repose --json --threads 1 --seed "$seed" --out "$dir" "$@" \
+  if { TIMEFORMAT='%U %S %R'; time "$calbench" run repose --json --threads 1 --seed "$seed" --out "$dir" --set repeats=1 "$@" \
          >"$dir/stdout.json" 2>"$dir/stderr.txt"; } 2>"$dir/time.txt"; then
     echo "repose_sweep: $label seed $seed done in $((SECONDS - started)) s" >&2
   else
