@@ -146,6 +146,8 @@ ReposeImageResult measure_binary(const cv::Mat& binary, const SilhouetteOptions&
   r.apex_y_px = r.base_y_px - fit.height;
   r.base_strip = silhouette.base_strip;
   r.working_scale = frame.scale_x;
+  r.profile_x_px = x;
+  r.profile_height_px = height;
   if (stages) {
     cv::Mat boundary(binary.size(), CV_8UC3, cv::Scalar(255, 255, 255));
     boundary.setTo(cv::Scalar(200, 200, 200), silhouette.mask);

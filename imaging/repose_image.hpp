@@ -92,6 +92,9 @@ struct ReposeImageResult {
   double threshold_gray = 0.0;              ///< the global gray level of the binarisation
   double working_scale = 1.0;               ///< working pixels per original pixel
   cv::Size image_size;                      ///< [px] original image
+  /// The surface profile the sides were fitted to: per column holding pile, its centre x [px] and
+  /// the height of the topmost pile pixel above the base line [px], in original pixels.
+  std::vector<double> profile_x_px, profile_height_px;
   double angle_deg() const { return 0.5 * (left.angle_deg + right.angle_deg); }  ///< mean of both sides
 };
 

@@ -1,5 +1,7 @@
 #include "imaging/track/centroid.hpp"
 
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <opencv2/imgproc.hpp>
@@ -42,6 +44,13 @@ Blob find_centroid(const cv::Mat& frame, const CentroidOptions& options) {
   blob.area_px = m.m00;
   // cv::moments counts pixel (i, j) at its index; its centre is at i + 0.5 in our convention.
   blob.centroid = {blob.box.x + m.m10 / m.m00 + 0.5, blob.box.y + m.m01 / m.m00 + 0.5};
+  // Image rows grow downwards: the angle from x towards y-down, negated, is the angle towards up.
+  const double mu20 = m.mu20, mu02 = m.mu02, mu11 = m.mu11;
+  blob.orientation_rad = -0.5 * std::atan2(2.0 * mu11, mu20 - mu02);
+  if (blob.orientation_rad <= -0.5 * M_PI) blob.orientation_rad += M_PI;
+  const double spread = std::sqrt(4.0 * mu11 * mu11 + (mu20 - mu02) * (mu20 - mu02));
+  const double major = 0.5 * (mu20 + mu02 + spread), minor = 0.5 * (mu20 + mu02 - spread);
+  blob.elongation = minor > 0.0 ? std::sqrt(major / minor) : std::numeric_limits<double>::infinity();
   blob.touches_edge = blob.box.x == 0 || blob.box.y == 0 || blob.box.br().x == gray.cols || blob.box.br().y == gray.rows;
   return blob;
 }

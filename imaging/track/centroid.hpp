@@ -38,7 +38,15 @@ struct Blob {
   cv::Rect box;                    ///< bounding box
   bool touches_edge = false;       ///< cut by the frame border: its centroid is not the particle's
   double threshold_gray = 0.0;     ///< the gray level used
+  /// Direction of the object's major axis from the second central moments of its silhouette,
+  /// theta = 1/2 atan2(2 mu11, mu20 - mu02) [Hu 1962], turned into the picture with y up: the
+  /// angle from picture right towards picture up, in (-pi/2, pi/2] (an axis has no sense).
+  double orientation_rad = 0.0;    ///< [rad]
+  /// sqrt(lambda_major / lambda_minor) of those moments: 1 for a disc (orientation undefined),
+  /// about l / d for a stalk seen side-on (2 for the 20 x 10 mm stalk's rectangle).
+  double elongation = 1.0;         ///< [1]
 };
+// Hu 1962: M.-K. Hu, Visual pattern recognition by moment invariants, IRE Trans. Inf. Theory 8 (1962) 179-187.
 
 /// Finds the largest object of the given polarity in `frame` (8-bit, 1 or 3 channels). Returns
 /// found = false when it is smaller than min_area_px (or the frame is uniform). Throws
