@@ -49,9 +49,10 @@ quick_modulus_5e7  --quick --set particles.youngs_modulus=5e7
 EOF
 )
 # Not in the default list because of their cost (a pile each, 1 thread): the medium level (49 spheres
-# of 2.4 mm against 4 of 5.2 mm: ~12x spheres, ~2x smaller step) ~26x a coarse pile, i.e. ~40 min CPU
-# at 700 stalks and ~7 min at --quick; the paper level ~800x. Add them as points:
-#   quick_medium  --quick --set particles.level=medium
+# of 2.4 mm against 4 of 5.2 mm: ~12x spheres, ~2x smaller step) measured 13x a coarse pile, 18-21 min
+# CPU at 700 stalks; the paper level ~800x (estimated). Add them as points (a file for -p):
+#   medium        --set particles.level=medium
+#   lift_25mm_s   --set apparatus.lift_speed=0.025
 if [[ -n $points_file ]]; then points=$(grep -v '^\s*#' "$points_file" | grep -v '^\s*$'); else points=$default_points; fi
 if [[ $# -gt 0 ]]; then
   wanted=" $* "
