@@ -7,6 +7,7 @@
 #include <map>
 #include <numeric>
 #include <random>
+#include <sstream>
 #include <stdexcept>
 
 #include "bench/paper/paper_data.hpp"
@@ -182,12 +183,32 @@ Setup read_setup(const config::Table& c) {
   s.rolling_model = contact.choice("rolling", rolling, "cdt");
   s.stalk_stalk = read_pair(contact.table("stalk_stalk"));
   s.stalk_steel = read_pair(contact.table("stalk_steel"));
+  // Cohesion is not in the paper's model (Hertz-Mindlin no slip). The moisture of 22-36 % (section
+  // 2.1) wets every contact, so one surface energy serves both pairs unless the steel's is set apart;
+  // names and meaning as the plate tests' contact.cohesion and contact.surface_energy.
+  s.cohesion = contact.choice("cohesion", {"none", "jkr"}, "none");
+  s.stalk_stalk.surface_energy = contact.number_in("surface_energy", 0.0, 1e3, 0.0);
+  s.stalk_steel.surface_energy =
+      contact.table("stalk_steel").number_in("surface_energy", 0.0, 1e3, s.stalk_stalk.surface_energy);
 
   const auto particles = c.table("particles");
   s.stalk_template = particle::load_stalk_template(particles.string("template"));
   std::vector<std::string> levels;
   for (const auto& l : s.stalk_template.levels) levels.push_back(l.name);
   s.level = particles.choice("level", levels, "coarse");
+  // The stalk's length over its diameter times this factor at the same volume (L x f^(2/3),
+  // d x f^(-1/3)): the aspect-ratio effect of the gap diagnosis; 1 keeps the template's 20 x 10 mm.
+  const double aspect = particles.number_in("aspect_ratio_factor", 0.25, 4.0, 1.0);
+  s.stalk_template.length *= std::pow(aspect, 2.0 / 3.0);
+  s.stalk_template.diameter *= std::pow(aspect, -1.0 / 3.0);
+  // The lower end of the uniform size law of 2.2.2 (0.5 to 1 times), as the plate tests'
+  // particle.size_min_factor: the template's unless set (the size-distribution effect sets it).
+  auto& law = s.stalk_template.size_law;
+  law.min_factor = particles.number_in("size_min_factor", 0.05, 1.0, law.min_factor);
+  if (law.min_factor > law.max_factor)
+    throw std::invalid_argument(particles.where("size_min_factor") + ": key 'particles.size_min_factor': expected at "
+                                "most the template's max_factor " + std::to_string(law.max_factor) + ", got " +
+                                std::to_string(law.min_factor));
   s.count = integer_in(particles, "count", 1, 200000);
   const double youngs = particles.number_in("youngs_modulus", 1e4, 1e12);
 
@@ -239,6 +260,7 @@ Setup read_setup(const config::Table& c) {
   s.width_px = integer_in(v, "width_px", 64, 20000);
   s.height_px = integer_in(v, "height_px", 32, 20000);
   s.supersampling = integer_in(v, "supersampling", 1, 8);
+  s.view_tilt_deg = v.number_in("tilt_deg", -45.0, 45.0, 0.0);
   s.save_stages = v.string("save_stages", "");
   if (!s.save_stages.empty() && std::find(s.views.begin(), s.views.end(), s.save_stages) == s.views.end())
     throw std::invalid_argument(v.where("save_stages") + ": key 'views.save_stages': expected one of the views or "
@@ -253,6 +275,8 @@ Setup read_setup(const config::Table& c) {
     throw std::invalid_argument(m.where("sectors") + ": key 'measurement.sectors': expected an even number "
                                 "(opposite sectors are paired), got " + std::to_string(s.sectors));
   s.bin_width = m.number_in("bin_width", 1e-5, 0.1);
+  s.threshold =
+      imaging::Threshold::parse(m.string("threshold", "otsu"), m.where("threshold") + ": key 'measurement.threshold'");
   return s;
 }
 
@@ -268,6 +292,7 @@ SimulationOutcome simulate(const Setup& setup, std::uint64_t seed, int threads,
   table.set_pair("steel", "steel", setup.stalk_steel);  // never used: no steel-steel contact exists
   dem::contact::ContactLaw law;
   dem::contact::select_model(law, "rolling", setup.rolling_model);
+  dem::contact::select_model(law, "cohesion", setup.cohesion);
   dem::Simulation sim(table, law);
   sim.set_threads(threads);
 
@@ -479,6 +504,20 @@ GeometricAngle geometric_angle(const std::vector<imaging::render::Sphere>& pile,
     }
   }
   GeometricAngle g;
+  for (int b = 0; b < bins; ++b) {
+    double sum = 0.0, squares = 0.0;
+    bool everywhere = true;
+    for (int k = 0; k < sectors && everywhere; ++k) {
+      everywhere = top[k][b] > 0.0;
+      sum += top[k][b];
+      squares += top[k][b] * top[k][b];
+    }
+    if (!everywhere) continue;
+    const double mean = sum / sectors;
+    g.profile_radius.push_back((b + 0.5) * bin_width);
+    g.profile_height.push_back(mean);
+    g.profile_sd.push_back(std::sqrt(std::max(0.0, (squares - sectors * mean * mean) / (sectors - 1))));
+  }
   std::vector<double> sides;
   for (int k = 0; k < sectors / 2; ++k) {
     std::vector<double> x, h;
@@ -533,10 +572,61 @@ imaging::ProfileFit silhouette_angle(const std::vector<imaging::render::Sphere>&
   return imaging::fit_profile_sides(x, h, band, "silhouette from positions, view " + direction);
 }
 
+ViewGeometry view_geometry(const imaging::ReposeImageResult& measured, double metres_per_px, double bin_width) {
+  ViewGeometry g;
+  const auto toe = [](const imaging::SideFit& side) { return -side.line.intercept / side.line.slope; };
+  const double left_toe = toe(measured.left), right_toe = toe(measured.right);
+  g.pile_height = measured.height_px * metres_per_px;
+  g.base_radius = 0.5 * (right_toe - left_toe) * metres_per_px;
+  g.centre_px = 0.5 * (left_toe + right_toe);
+  std::map<long, double> sum[2];
+  std::map<long, int> count[2];
+  for (std::size_t i = 0; i < measured.profile_x_px.size(); ++i) {
+    const double r = (measured.profile_x_px[i] - g.centre_px) * metres_per_px;
+    const int side = r < 0.0 ? 0 : 1;
+    const long bin = static_cast<long>(std::floor(std::abs(r) / bin_width));
+    sum[side][bin] += measured.profile_height_px[i] * metres_per_px;
+    ++count[side][bin];
+  }
+  for (int side = 0; side < 2; ++side)
+    for (const auto& [bin, total] : sum[side]) (side == 0 ? g.left_profile : g.right_profile)[bin] = total / count[side][bin];
+  return g;
+}
+
+Profile combine_profiles(const std::vector<std::map<long, double>>& sides, double bin_width) {
+  Profile p;
+  if (sides.empty()) return p;
+  for (const auto& [bin, first] : sides.front()) {
+    (void)first;
+    std::vector<double> h;
+    for (const auto& side : sides)
+      if (const auto it = side.find(bin); it != side.end()) h.push_back(it->second);
+    if (h.size() != sides.size()) continue;
+    const double mean = std::accumulate(h.begin(), h.end(), 0.0) / static_cast<double>(h.size());
+    double ss = 0.0;
+    for (double v : h) ss += (v - mean) * (v - mean);
+    p.radius.push_back((static_cast<double>(bin) + 0.5) * bin_width);
+    p.height.push_back(mean);
+    p.sd.push_back(h.size() > 1 ? std::sqrt(ss / static_cast<double>(h.size() - 1)) : 0.0);
+  }
+  return p;
+}
+
+std::string profile_csv(const Profile& profile) {
+  std::ostringstream out;
+  out.precision(8);
+  out << "radius_m,height_m,sd_m\n";
+  for (std::size_t i = 0; i < profile.radius.size(); ++i)
+    out << profile.radius[i] << ',' << profile.height[i] << ',' << profile.sd[i] << '\n';
+  return out.str();
+}
+
 imaging::render::Camera view_camera(const Setup& setup, const std::string& direction) {
   imaging::render::Camera camera;
   const double sign = direction[0] == '-' ? -1.0 : 1.0;
-  camera.direction = direction[1] == 'X' ? std::array<double, 3>{sign, 0, 0} : std::array<double, 3>{0, sign, 0};
+  const double pitch = setup.view_tilt_deg * M_PI / 180.0, level = std::cos(pitch);
+  camera.direction = direction[1] == 'X' ? std::array<double, 3>{sign * level, 0, -std::sin(pitch)}
+                                         : std::array<double, 3>{0, sign * level, -std::sin(pitch)};
   camera.field_width = setup.field_width;
   camera.width_px = setup.width_px;
   camera.height_px = setup.height_px;

@@ -11,6 +11,7 @@
 // Config: data/lab/repose.toml. `calbench run repose` registers it (repose.cpp).
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -18,7 +19,9 @@
 #include "dem/material/material.hpp"
 #include "dem/particle/stalk.hpp"
 #include "imaging/line_fit.hpp"
+#include "imaging/repose_image.hpp"
 #include "imaging/render/orthographic.hpp"
+#include "imaging/threshold.hpp"
 
 namespace calbench::lab::repose {
 
@@ -26,6 +29,9 @@ namespace calbench::lab::repose {
 struct Setup {
   // contact
   std::string rolling_model = "cdt";
+  /// "none" (the paper's Hertz-Mindlin, no cohesion) | "jkr": the simplified JKR pull-off
+  /// 3/2 pi gamma r* of dem/contact/cohesion/jkr.hpp, gamma the pairs' surface_energy (moisture).
+  std::string cohesion = "none";
   dem::material::PairParameters stalk_stalk, stalk_steel;
   // materials (Table 1) and the time-scale knob
   dem::material::Material stalk, steel;
@@ -48,6 +54,10 @@ struct Setup {
   bool rest_ends_phases = true;
   // observation
   std::vector<std::string> views;
+  /// [deg] the cameras pitched down by this angle (negative: up) instead of looking level: a tilt
+  /// error of the photographs. The pixel scale stays the level camera's (field_width / width_px).
+  double view_tilt_deg = 0.0;
+  imaging::Threshold threshold;  ///< binarisation of the views (imaging/threshold.hpp)
   double field_width = 0.3;
   int width_px = 1500, height_px = 500, supersampling = 2;
   std::string save_stages;
@@ -111,6 +121,9 @@ struct GeometricAngle {
   std::vector<SectorFit> pairs;
   double angle_deg = 0.0;  ///< mean over all sides of all pairs
   double sd_deg = 0.0;     ///< sd of the one-sided angles
+  /// The azimuthal mean of the sectors' outer surface: per radial bin (centre radius [m]) that
+  /// every sector reaches, the mean height above base_z [m] over the sectors and its sd [m].
+  std::vector<double> profile_radius, profile_height, profile_sd;
 };
 GeometricAngle geometric_angle(const std::vector<imaging::render::Sphere>& pile, double base_z, int sectors,
                                double bin_width, const imaging::SideBand& band);
@@ -121,8 +134,35 @@ GeometricAngle geometric_angle(const std::vector<imaging::render::Sphere>& pile,
 imaging::ProfileFit silhouette_angle(const std::vector<imaging::render::Sphere>& pile, const std::string& direction,
                                      double base_z, double bin_width, const imaging::SideBand& band);
 
+/// What one view's image says of the pile in metres, through the camera's calibration
+/// `metres_per_px` (the level camera's field_width / width_px; the views are orthographic, so one
+/// scale serves both picture axes).
+struct ViewGeometry {
+  double pile_height = 0.0;  ///< [m] apex above the base line
+  /// [m] half the distance between the toes of the two fitted boundary lines, where h = a + b x
+  /// meets h = 0: the base of the cone the fit describes (steadier than the last pile column,
+  /// which a stalk lying on the chassis moves by a stalk length).
+  double base_radius = 0.0;
+  double centre_px = 0.0;    ///< [px] midway between the toes: the axis the profile's radius is taken from
+  /// The silhouette's surface against the distance from `centre_px`, each side on its own: per bin
+  /// of `bin_width` (key: the bin's index, radius (k + 1/2) bin_width), the mean height [m] of the
+  /// picture columns in it.
+  std::map<long, double> left_profile, right_profile;
+};
+ViewGeometry view_geometry(const imaging::ReposeImageResult& measured, double metres_per_px, double bin_width);
+
+/// One profile from several (each side of each view): per bin that all of them reach, the mean
+/// height [m] and the sd between them [m] (0 for one); radius (k + 1/2) bin_width.
+struct Profile {
+  std::vector<double> radius, height, sd;
+};
+Profile combine_profiles(const std::vector<std::map<long, double>>& sides, double bin_width);
+/// "radius_m,height_m,sd_m" CSV text (the curve format of bench/gap/measurements.hpp).
+std::string profile_csv(const Profile& profile);
+
 /// The camera of a view ("+X" looks along +X ...), centred on the cylinder axis, its picture's
-/// bottom edge just below the steel plate.
+/// bottom edge just below the steel plate; pitched down by setup.view_tilt_deg about the same
+/// centre point, so a level camera (0) is the paper's view of 2.4.1.
 imaging::render::Camera view_camera(const Setup& setup, const std::string& direction);
 
 }  // namespace calbench::lab::repose

@@ -1,6 +1,7 @@
 // `calbench run repose`: the cylinder-lifting test of section 2.4 [Liu et al., cotton stalk DEM
 // calibration, open access], the simulation in repose.cpp, the photographs and the result here.
 #include <cctype>
+#include <map>
 #include <cstdio>
 #include <numeric>
 #include <sstream>
@@ -32,6 +33,13 @@ nlohmann::json pair_json(const dem::material::PairParameters& p) {
 
 double mean_of(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size()); }
 
+nlohmann::json summary_with_note(const std::vector<double>& samples, const std::string& note) {
+  nlohmann::json j = summarise(samples);
+  j["samples"] = samples;
+  j["note"] = note;
+  return j;
+}
+
 LabResult run(const config::Table& config, RunContext& ctx) {
   const repose::Setup setup = repose::read_setup(config);
   ctx.config_read();
@@ -46,6 +54,13 @@ LabResult run(const config::Table& config, RunContext& ctx) {
       {"stalk_stalk", pair_json(setup.stalk_stalk)},
       {"stalk_steel", pair_json(setup.stalk_steel)},
       {"rolling_model", setup.rolling_model},
+      {"cohesion", setup.cohesion},
+      {"stalk_stalk_surface_energy", setup.stalk_stalk.surface_energy},
+      {"stalk_steel_surface_energy", setup.stalk_steel.surface_energy},
+      {"size_min_factor", setup.stalk_template.size_law.min_factor},
+      {"size_max_factor", setup.stalk_template.size_law.max_factor},
+      {"view_tilt_deg", setup.view_tilt_deg},
+      {"threshold", setup.threshold.to_string()},
       {"level", setup.level},
       {"count", setup.count},
       {"stalk_youngs_modulus", setup.stalk.youngs_modulus},
@@ -69,9 +84,12 @@ LabResult run(const config::Table& config, RunContext& ctx) {
   imaging::ReposeImageOptions options;
   options.polarity = imaging::Polarity::dark;
   options.band = setup.band;
+  options.threshold = setup.threshold;
+  // The level camera's calibration: an orthographic view's pixels are square, field_width wide.
+  const double metres_per_px = setup.field_width / setup.width_px;
 
   nlohmann::json repeats = nlohmann::json::array();
-  std::vector<double> all_geometric;
+  std::vector<double> all_geometric, height_samples, radius_samples;
   for (int k = 0; k < setup.repeats; ++k) {
     const std::uint64_t seed = ctx.seed + 7919ULL * static_cast<std::uint64_t>(k);
     const std::string suffix = setup.repeats > 1 ? "_r" + std::to_string(k + 1) : "";
@@ -108,7 +126,8 @@ LabResult run(const config::Table& config, RunContext& ctx) {
     if (pile.empty()) throw std::runtime_error("repose: no stalk is left on the chassis (all fell off or none was made)");
 
     nlohmann::json views = nlohmann::json::array();
-    std::vector<double> view_angles;
+    std::vector<double> view_angles, view_heights, view_radii;
+    std::vector<std::map<long, double>> image_sides;
     for (const auto& direction : setup.views) {
       const auto camera = repose::view_camera(setup, direction);
       const cv::Mat image = imaging::render::render(all, camera);
@@ -141,26 +160,46 @@ LabResult run(const config::Table& config, RunContext& ctx) {
         silhouette = {{"angle_deg", nullptr}, {"error", e.what()}};
       }
       view_angles.push_back(measured.angle_deg());
+      const auto geometry = repose::view_geometry(measured, metres_per_px, setup.bin_width);
+      const double pile_height_m = geometry.pile_height, base_radius_m = geometry.base_radius;
+      view_heights.push_back(pile_height_m);
+      view_radii.push_back(base_radius_m);
+      image_sides.push_back(geometry.left_profile);
+      image_sides.push_back(geometry.right_profile);
       views.push_back({{"direction", direction},
                        {"image", stem + ".png"},
                        {"angle_deg", measured.angle_deg()},
                        {"left", side_json(measured.left)},
                        {"right", side_json(measured.right)},
                        {"pile_height_px", measured.height_px},
+                       {"pile_height_m", pile_height_m},
+                       {"base_radius_m", base_radius_m},
+                       {"metres_per_px", metres_per_px},
                        {"base_strip", measured.base_strip},
                        {"silhouette_from_positions", silhouette}});
     }
     const double views_mean = mean_of(view_angles);
-    if (setup.repeats == 1)
+    if (setup.repeats == 1) {
       result.samples = view_angles;
-    else
+      height_samples = view_heights;
+      radius_samples = view_radii;
+    } else {
       result.samples.push_back(views_mean);
+      height_samples.push_back(mean_of(view_heights));
+      radius_samples.push_back(mean_of(view_radii));
+    }
+    ctx.write_artefact("profile" + suffix + ".csv",
+                       repose::profile_csv(repose::combine_profiles(image_sides, setup.bin_width)));
 
     nlohmann::json geometric_json;
+    nlohmann::json positions_profile = nullptr;
     try {
       const auto geometric =
           repose::geometric_angle(pile, outcome.chassis_top, setup.sectors, setup.bin_width, setup.band);
       all_geometric.push_back(geometric.angle_deg);
+      positions_profile = "profile_positions" + suffix + ".csv";
+      ctx.write_artefact(positions_profile.get<std::string>(),
+                         repose::profile_csv({geometric.profile_radius, geometric.profile_height, geometric.profile_sd}));
       nlohmann::json sectors = nlohmann::json::array();
       for (const auto& p : geometric.pairs)
         sectors.push_back({{"azimuth_deg", p.azimuth_deg},
@@ -178,6 +217,10 @@ LabResult run(const config::Table& config, RunContext& ctx) {
         {{"seed", seed},
          {"views", views},
          {"angle_deg", views_mean},
+         {"pile_height_m", mean_of(view_heights)},
+         {"base_radius_m", mean_of(view_radii)},
+         {"profile_csv", "profile" + suffix + ".csv"},
+         {"profile_positions_csv", positions_profile},
          {"geometric", geometric_json},
          {"image_minus_geometric_deg", difference},
          {"stalks_requested", setup.count},
@@ -206,6 +249,17 @@ LabResult run(const config::Table& config, RunContext& ctx) {
   result.details = {
       {"repeats", repeats},
       {"geometric_angle_deg", all_geometric.empty() ? nlohmann::json(nullptr) : nlohmann::json(mean_of(all_geometric))},
+      {"pile_height", summary_with_note(height_samples,
+                                        "[m] apex above the base line in the images (pixels x field_width / width_px); "
+                                        "samples as the angle's")},
+      {"base_radius", summary_with_note(radius_samples,
+                                        "[m] half the distance between where the two fitted boundary lines meet the "
+                                        "base line, in the images; samples as the angle's")},
+      {"profile_note",
+       "profile_csv (radius_m,height_m,sd_m): the images' silhouettes, height above the base line against the distance "
+       "from the base's centre (midway between the fitted toes), in bins of measurement.bin_width; mean and sd over "
+       "both sides of every view, bins all of them reach. profile_positions_csv: the same from particle positions, "
+       "the outer surface of the azimuthal sectors around the pile's centroid, mean and sd over the sectors"},
       {"note", "angle_deg samples: the image angle of each view (one repeat) or the mean of the views per repeat; "
                "geometric: outer surface per azimuthal sector from particle positions, same apex and toe rule"},
       {"paper",
