@@ -17,6 +17,7 @@
 #include "dem/particles/insertion.hpp"
 #include "dem/simulation.hpp"
 #include "imaging/image_file.hpp"
+#include "imaging/line_fit.hpp"
 #include "imaging/preprocess.hpp"
 
 namespace calbench::lab::restitution {
@@ -93,6 +94,11 @@ Settings read_settings(const config::Table& config) {
   s.stalk = calbench::particle::load_stalk_template(particle.string("template"));
   s.level = particle.string("level");
   s.stalk.level(s.level);  // throws naming the level
+  // L/d times this factor at the same volume (L x f^(2/3), d x f^(-1/3)): the aspect-ratio effect
+  // of the gap diagnosis; 1 keeps the template's 20 x 10 mm (section 2.2.2).
+  const double aspect = particle.number_in("aspect_ratio_factor", 0.25, 4.0, 1.0);
+  s.stalk.length *= std::pow(aspect, 2.0 / 3.0);
+  s.stalk.diameter *= std::pow(aspect, -1.0 / 3.0);
   s.orientation = particle.choice("orientation", {"random", "flat", "upright"}, "random");
   s.random_size = particle.boolean("random_size", true);
   s.sphere_radius = 1e-3 * particle.number_in("sphere_radius_mm", 0.1, 100.0);
@@ -157,6 +163,7 @@ Settings read_settings(const config::Table& config) {
   s.flight.plate_height = 0.0;  // the plate's surface line is in the picture: the calibration's z = 0
   s.flight.validate(tracking.where());
   s.velocity = tracking.choice("velocity", {"speed", "vertical"}, "speed");
+  s.axis_min_elongation = tracking.number_in("axis_min_elongation", 1.0, 10.0, 1.3);
   return s;
 }
 
@@ -184,6 +191,21 @@ std::vector<Sphere> as_seen(const std::vector<Sphere>& spheres, const Settings& 
                    sphere.radius * scale});
   }
   return out;
+}
+
+double angular_velocity(const std::vector<double>& times, const std::vector<double>& angles,
+                        const std::vector<double>& elongation, double min_elongation, int* frames_used) {
+  std::vector<double> t, theta;
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    if (!(elongation[i] >= min_elongation)) continue;
+    double a = angles[i];
+    if (!theta.empty()) a += M_PI * std::round((theta.back() - a) / M_PI);
+    t.push_back(times[i]);
+    theta.push_back(a);
+  }
+  if (frames_used) *frames_used = static_cast<int>(t.size());
+  if (t.size() < 3) return NAN;
+  return imaging::fit_line(t, theta).slope;
 }
 
 double equation7(double rebound_velocity, double approach_velocity, double length, double radius) {
@@ -218,6 +240,13 @@ Drop run_drop(const Settings& s, std::uint64_t seed, int threads, Film* film) {
     d.length = p.length;
     d.radius = 0.5 * p.diameter;
   }
+  // The spheres at the two ends of the stalk's axis (shape z): the true axis the camera should see.
+  std::size_t axis_low = 0, axis_high = 0;
+  for (std::size_t k = 0; k < shape.centres.size(); ++k) {
+    if (shape.centres[k].z() < shape.centres[axis_low].z()) axis_low = k;
+    if (shape.centres[k].z() > shape.centres[axis_high].z()) axis_high = k;
+  }
+  const bool has_axis = s.shape == "stalk" && axis_low != axis_high;
   Quaternion orientation = Quaternion::Identity();  // shape frame z (the stalk's axis) vertical
   if (s.orientation == "random") orientation = dem::particles::random_orientation(rng);
   if (s.orientation == "flat") orientation = Quaternion(Eigen::AngleAxisd(0.5 * M_PI, Vec3::UnitY()));
@@ -282,6 +311,7 @@ Drop run_drop(const Settings& s, std::uint64_t seed, int threads, Film* film) {
   double energy_before = 0.0, energy_after = 0.0, rotation_after = 0.0;
   const auto& c = sim.clumps();
   const double m = c.mass[0];
+  Vec3 omega_after = Vec3::Zero();
   while (sim.time() < end_time) {
     const Vec3 v_previous = c.velocity[0];
     const double rotation_previous = rotational_energy(c);
@@ -304,6 +334,7 @@ Drop run_drop(const Settings& s, std::uint64_t seed, int threads, Film* film) {
       last_release = sim.time();
       v_after = c.velocity[0];
       rotation_after = rotational_energy(c);
+      omega_after = c.angular_velocity(0);
       energy_after = 0.5 * m * v_after.squaredNorm() + rotation_after;
     }
     touching = contacts > 0;
@@ -327,6 +358,13 @@ Drop run_drop(const Settings& s, std::uint64_t seed, int threads, Film* film) {
           d.frame_times.push_back(next_frame);
           d.true_x.push_back(c.position[0].x() - behind * c.velocity[0].x());
           d.true_z.push_back(c.position[0].z() - behind * c.velocity[0].z());
+          d.camera_axis_angle.push_back(blob.orientation_rad);
+          d.camera_elongation.push_back(blob.elongation);
+          const auto& lo = spheres[axis_low].centre;
+          const auto& hi = spheres[axis_high].centre;
+          double phi = std::atan2(hi[2] - lo[2], hi[0] - lo[0]);  // picture right = +x, up = +z
+          phi -= M_PI * std::round(phi / M_PI);                  // an axis: mod pi, into [-pi/2, pi/2]
+          d.true_axis_angle.push_back(phi);
         }
       }
       next_frame += frame_interval;
@@ -379,6 +417,20 @@ Drop run_drop(const Settings& s, std::uint64_t seed, int threads, Film* film) {
   }
   d.camera_ratio = d.camera_rebound / d.camera_approach;
   d.camera_e7 = equation7(d.camera_rebound, d.camera_approach, d.length, d.radius);
+  if (has_axis) {
+    // The rebound's fitted frames: free flight after the impact, where the rotation is steady.
+    const std::size_t first = b.rebound.first, last = b.rebound.first + b.rebound.count;
+    const auto slice = [&](const std::vector<double>& v) {
+      return std::vector<double>(v.begin() + static_cast<long>(first), v.begin() + static_cast<long>(last));
+    };
+    const auto times = slice(d.frame_times), elongation = slice(d.camera_elongation);
+    d.camera_angular_velocity = std::abs(
+        angular_velocity(times, slice(d.camera_axis_angle), elongation, s.axis_min_elongation, &d.angle_frames));
+    d.true_angular_velocity_in_plane =
+        std::abs(angular_velocity(times, slice(d.true_axis_angle), elongation, s.axis_min_elongation));
+    d.true_angular_velocity_y = std::abs(omega_after.y());
+    d.true_angular_velocity = omega_after.norm();
+  }
   return d;
 }
 
@@ -390,9 +442,25 @@ nlohmann::json summary_of(const std::vector<Drop>& drops, double Drop::*field) {
   return summarise(v);
 }
 
+// Over the drops whose value is finite (a sphere, or a stalk seen end-on all through the rebound,
+// has no axis angle).
+nlohmann::json finite_summary(const std::vector<Drop>& drops, double Drop::*field) {
+  std::vector<double> v;
+  for (const auto& d : drops)
+    if (std::isfinite(d.*field)) v.push_back(d.*field);
+  return summarise(v);
+}
+
 nlohmann::json values_of(const std::vector<Drop>& drops, double Drop::*field) {
   std::vector<double> v;
   for (const auto& d : drops) v.push_back(d.*field);
+  return v;
+}
+
+// Per drop, null where not measured (JSON has no NaN).
+nlohmann::json finite_values(const std::vector<Drop>& drops, double Drop::*field) {
+  nlohmann::json v = nlohmann::json::array();
+  for (const auto& d : drops) v.push_back(std::isfinite(d.*field) ? nlohmann::json(d.*field) : nlohmann::json(nullptr));
   return v;
 }
 
@@ -403,7 +471,8 @@ std::string drops_csv(const std::vector<Drop>& drops, const std::vector<std::uin
        "camera_ratio,camera_e7,true_approach_m_s,true_rebound_m_s,true_ratio,true_ratio_in_plane,true_e7,"
        "true_energy_e,rotation_share,contact_events,max_sphere_contacts,impact_duration_s,camera_impact_time_s,"
        "true_impact_time_s,camera_release_time_s,true_release_time_s,camera_g_approach,camera_g_rebound,"
-       "camera_rms_px,frames_tracked,frames_excluded,fits_meet,timed_by_plate\n";
+       "camera_rms_px,frames_tracked,frames_excluded,fits_meet,timed_by_plate,camera_angular_velocity_rad_s,"
+       "true_angular_velocity_in_plane_rad_s,true_angular_velocity_y_rad_s,true_angular_velocity_rad_s,angle_frames\n";
   for (std::size_t i = 0; i < drops.size(); ++i) {
     const auto& d = drops[i];
     o << seeds[i] << ',' << d.size_factor << ',' << d.length << ',' << d.radius << ',' << d.axis_tilt_deg << ','
@@ -414,7 +483,9 @@ std::string drops_csv(const std::vector<Drop>& drops, const std::vector<std::uin
       << ',' << d.true_impact_time << ',' << d.camera_release_time << ',' << d.true_release_time << ','
       << d.camera_g_approach << ',' << d.camera_g_rebound << ','
       << d.camera_rms_px << ',' << d.frames_tracked << ',' << d.frames_excluded << ',' << (d.fits_meet ? 1 : 0)
-      << ',' << (d.timed_by_plate ? 1 : 0) << '\n';
+      << ',' << (d.timed_by_plate ? 1 : 0) << ',' << d.camera_angular_velocity << ','
+      << d.true_angular_velocity_in_plane << ',' << d.true_angular_velocity_y << ',' << d.true_angular_velocity << ','
+      << d.angle_frames << '\n';
   }
   return o.str();
 }
@@ -638,7 +709,8 @@ LabResult run(const config::Table& config, RunContext& ctx) {
       {"tracking",
        {{"threshold", s.centroid.threshold.to_string()}, {"acceleration_tolerance", s.flight.acceleration_tolerance},
         {"fit_frames", s.flight.fit_frames}, {"settle_frames", s.flight.settle_frames},
-        {"fit_gravity", s.flight.fit_gravity}, {"velocity", s.velocity}}}};
+        {"fit_gravity", s.flight.fit_gravity}, {"velocity", s.velocity},
+        {"axis_min_elongation", s.axis_min_elongation}}}};
 
   std::vector<double> error7, error_ratio, error_in_plane, steps;
   for (const auto& d : drops) {
@@ -663,6 +735,20 @@ LabResult run(const config::Table& config, RunContext& ctx) {
   // Against what one camera can see at best (the true velocity's picture-plane components): the
   // error of the tracking, the fits and the perspective alone, without the unseen depth component.
   if (s.velocity == "speed") det["camera_error_velocity_ratio_in_plane"] = summarise(error_in_plane);
+  det["camera_rebound_angular_velocity"] = finite_summary(drops, &Drop::camera_angular_velocity);
+  det["camera_rebound_angular_velocity"]["note"] =
+      "[rad/s] |slope| of the unwrapped major-axis angle of the blob (second image moments) over the rebound's fitted "
+      "frames, frames with elongation >= tracking.axis_min_elongation only; n: drops with at least 3 such frames";
+  det["true_rebound_angular_velocity_in_plane"] = finite_summary(drops, &Drop::true_angular_velocity_in_plane);
+  det["true_rebound_angular_velocity_y"] = finite_summary(drops, &Drop::true_angular_velocity_y);
+  det["true_rebound_angular_velocity"] = finite_summary(drops, &Drop::true_angular_velocity);
+  {
+    std::vector<double> error;
+    for (const auto& d : drops)
+      if (std::isfinite(d.camera_angular_velocity) && std::isfinite(d.true_angular_velocity_in_plane))
+        error.push_back(d.camera_angular_velocity - d.true_angular_velocity_in_plane);
+    det["camera_error_rebound_angular_velocity"] = summarise(error);
+  }
   det["camera_fitted_gravity_approach"] = summary_of(drops, &Drop::camera_g_approach);
   det["camera_fitted_gravity_rebound"] = summary_of(drops, &Drop::camera_g_rebound);
   det["camera_rms_residual_px"] = summary_of(drops, &Drop::camera_rms_px);
@@ -690,7 +776,9 @@ LabResult run(const config::Table& config, RunContext& ctx) {
                      {"true_energy_e", values_of(drops, &Drop::true_energy_e)},
                      {"rotation_share", values_of(drops, &Drop::rotation_share)},
                      {"axis_tilt_deg", values_of(drops, &Drop::axis_tilt_deg)},
-                     {"size_factor", values_of(drops, &Drop::size_factor)}};
+                     {"size_factor", values_of(drops, &Drop::size_factor)},
+                     {"camera_angular_velocity", finite_values(drops, &Drop::camera_angular_velocity)},
+                     {"true_angular_velocity_in_plane", finite_values(drops, &Drop::true_angular_velocity_in_plane)}};
   return r;
 }
 

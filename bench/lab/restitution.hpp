@@ -19,6 +19,7 @@
 //    side of eq. 7 computed exactly), and the share of the rebound energy that is rotation.
 // The camera, the tracker (imaging/track/) and the fits know nothing of the simulation, so they
 // would work unchanged on real footage.
+#include <cmath>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -69,6 +70,7 @@ struct Settings {
   imaging::track::CentroidOptions centroid{};
   imaging::track::FlightOptions flight{};
   std::string velocity = "speed";       ///< "speed" (in the picture plane) or "vertical"
+  double axis_min_elongation = 1.3;     ///< [1] least blob elongation for its axis angle to count
 };
 
 /// Reads the config (strictly; every key of data/lab/restitution.toml).
@@ -82,6 +84,14 @@ imaging::render::Camera camera_of(const Settings& s);
 /// plane y = 0, exact for a sphere's centre, within r^2/d^2 for its outline), so an orthographic
 /// render of the result is the pinhole picture calibrated at the drop plane.
 std::vector<imaging::render::Sphere> as_seen(const std::vector<imaging::render::Sphere>& spheres, const Settings& s);
+
+/// The rebound's angular velocity about the camera axis as a camera sees it: the least-squares
+/// slope of the unwrapped axis angle theta(t) (mod pi; each frame moved by a multiple of pi to lie
+/// within pi/2 of the one before) over the frames whose elongation is at least `min_elongation`
+/// (below it the axis points at the camera and the angle is noise). NaN with fewer than 3 frames.
+/// Aliasing: a turn of more than pi/2 between frames (800 rad/s at 510 fps) is read backwards.
+double angular_velocity(const std::vector<double>& times, const std::vector<double>& angles,
+                        const std::vector<double>& elongation, double min_elongation, int* frames_used = nullptr);
 
 /// Eq. (7): e from the rebound and approach velocities and the particle's length and radius.
 double equation7(double rebound_velocity, double approach_velocity, double length, double radius);
@@ -115,10 +125,19 @@ struct Drop {
   int max_sphere_contacts = 0;                     ///< most spheres on the plate at once
   std::size_t steps = 0;
   double time_step = 0;
+  // rotation after the rebound, about the camera's axis (stalks only; NaN when not measured)
+  double camera_angular_velocity = NAN;            ///< [rad/s] |d theta/dt| of the blob's major axis
+  double true_angular_velocity_in_plane = NAN;     ///< [rad/s] the same fit on the true projected axis
+  double true_angular_velocity_y = NAN;            ///< [rad/s] |omega_y| at the last release (camera axis)
+  double true_angular_velocity = NAN;              ///< [rad/s] |omega| at the last release
+  int angle_frames = 0;                            ///< rebound frames whose blob was elongated enough
   // the film (kept when asked for)
   std::vector<double> frame_times;                 ///< [s] of tracked frames
   std::vector<imaging::track::TrackedPoint> track; ///< camera, metres
   std::vector<double> true_x, true_z;              ///< [m] centre of mass at those frames
+  std::vector<double> camera_axis_angle;           ///< [rad] blob major axis at those frames (Blob::orientation_rad)
+  std::vector<double> camera_elongation;           ///< [1] Blob::elongation at those frames
+  std::vector<double> true_axis_angle;             ///< [rad] the stalk axis projected on the picture, same convention
   imaging::track::Bounce bounce;
 };
 
