@@ -18,6 +18,7 @@
 #include "bench/lab/lab_test.hpp"
 #include "bench/paper/paper_data.hpp"
 #include "bench/particle/stalk_template.hpp"
+#include "imaging/line_fit.hpp"
 
 namespace calbench::lab::compression {
 
@@ -179,6 +180,24 @@ const CompressionPoint& window_end(const CompressionResult& r, double end_displa
 
 double kinetic_ratio_at(const CompressionPoint& p) { return p.work > 0.0 ? p.kinetic_energy / p.work : NAN; }
 
+/// The shape of F(dl) in one number that a testing machine's record gives as well (ours, not in the
+/// paper): the exponent n of F = k dl^n, the least-squares slope of ln F on ln dl over the upper half
+/// of the loading (dl >= dl_max / 2, F > 0). n = 1 for a linear spring through the origin, 3/2 for a
+/// Hertzian contact, above 1 for a curve that stiffens as it seats (a toe), below 1 for one that
+/// softens (yield, bonds breaking). NaN with fewer than 3 such records.
+double force_exponent(const CompressionResult& r) {
+  double d_max = 0.0;
+  for (const auto& p : r.curve) d_max = std::max(d_max, p.plate_displacement);
+  std::vector<double> x, y;
+  for (const auto& p : r.curve)
+    if (p.plate_displacement >= 0.5 * d_max && p.plate_displacement > 0.0 && p.force > 0.0) {
+      x.push_back(std::log(p.plate_displacement));
+      y.push_back(std::log(p.force));
+    }
+  if (x.size() < 3) return NAN;
+  return imaging::fit_line(x, y).slope;
+}
+
 std::string curve_rows(const std::string& prefix, const CompressionResult& r, double factor) {
   std::ostringstream out;
   out.precision(8);
@@ -217,7 +236,7 @@ LabResult run(const config::Table& config, RunContext& ctx) {
            "youngs_modulus_secant_end_Pa,poisson_ratio,kinetic_to_work_fit_end,kinetic_to_work_end,peak_force_N,"
            "final_force_N,bonds,broken_bonds,steps,time_step_s,wall_s\n";
   LabResult r;
-  std::vector<double> nu, e_specimen, e_secant, ke_fit, peaks, broken;
+  std::vector<double> nu, e_specimen, e_secant, ke_fit, peaks, broken, exponents, secant_ratio;
   for (int k = 0; k < s.repeats; ++k) {
     const std::uint64_t seed = splitmix64(splitmix64(ctx.seed) + static_cast<std::uint64_t>(k));
     const Pose pose = draw_pose(s, seed);
@@ -232,6 +251,8 @@ LabResult run(const config::Table& config, RunContext& ctx) {
     ke_fit.push_back(ke);
     peaks.push_back(c.peak_force / f);
     broken.push_back(static_cast<double>(c.broken_bonds));
+    if (const double n = force_exponent(c); std::isfinite(n)) exponents.push_back(n);
+    secant_ratio.push_back(c.youngs_modulus_secant / c.youngs_modulus);
     table << k + 1 << ',' << seed << ',' << pose.tilt / degree << ',' << pose.roll / degree << ','
           << 1e3 * c.initial_length << ',' << c.youngs_modulus / f << ',' << c.specimen_youngs_modulus / f << ','
           << c.youngs_modulus_secant / f << ',' << c.poisson_ratio << ',' << ke << ',' << c.kinetic_energy_ratio
@@ -350,6 +371,14 @@ LabResult run(const config::Table& config, RunContext& ctx) {
       "the plate displacement: without the Hertz compliance of the end spheres against the plates";
   r.details["youngs_modulus_secant_end"] = summary_of(e_secant);
   r.details["youngs_modulus_secant_end"]["note"] = "F l0 / (S dl) at the end of the loading, plate displacement";
+  r.details["force_displacement_exponent"] = summary_of(exponents);
+  r.details["force_displacement_exponent"]["note"] =
+      "n of F = k dl^n: least-squares slope of ln F on ln dl over the upper half of each repeat's loading (1: linear "
+      "through the origin, 1.5: Hertzian, > 1: stiffening toe)";
+  r.details["secant_to_tangent_modulus"] = summary_of(secant_ratio);
+  r.details["secant_to_tangent_modulus"]["note"] =
+      "E secant at the end of the loading over E fitted on the window (eq. 6, plate displacement): 1 for a straight "
+      "line through the origin, below 1 when the curve has a toe (seating), above 1 when it softens after the window";
   r.details["kinetic_to_work_at_fit_end"] = summary_of(ke_fit);
   r.details["peak_force"] = summary_of(peaks);
   r.details["broken_bonds"] = summary_of(broken);
