@@ -73,9 +73,26 @@ std::optional<SimulatedValue> repose_view(const json& r, const std::string& dire
   return of_samples(v, "details.repeats[].views[" + direction + "]" + (side.empty() ? "" : "." + side) + ".angle_deg");
 }
 
-const std::string no_pile_scale =
-    "repose result.json gives pile_height_px per view but neither the pixel scale nor a height in metres of the imaged "
-    "pile; needs details.repeats[].views[].pile_height_m";
+// A curve observable's "value" is not a quantity to compare (where.cpp compares scalars only; a
+// measured curve is reported as not compared yet): it is the number of CSV files the run wrote,
+// and `source` names them, relative to the run's folder, for whoever compares the curves.
+std::optional<SimulatedValue> repose_profiles(const json& r) {
+  const json* repeats = at(r, {"details", "repeats"});
+  if (!repeats || !repeats->is_array()) return std::nullopt;
+  std::string files;
+  int n = 0;
+  for (const auto& rep : *repeats)
+    if (rep.contains("profile_csv") && rep["profile_csv"].is_string()) {
+      files += (files.empty() ? "" : ", ") + rep["profile_csv"].get<std::string>();
+      ++n;
+    }
+  if (n == 0) return std::nullopt;
+  SimulatedValue out;
+  out.value = n;
+  out.n = n;
+  out.source = "details.repeats[].profile_csv (radius_m,height_m,sd_m): " + files;
+  return out;
+}
 
 std::vector<ObservableSpec> make_catalogue() {
   std::vector<ObservableSpec> c;
@@ -91,8 +108,22 @@ std::vector<ObservableSpec> make_catalogue() {
        headline, ""});
   add({"compression", "poisson_ratio", "1", "Poisson's ratio by plate compression, eq. (6) (2.3.2)", false, false,
        [](const json& r) { return summary_at(r, {"details", "poisson_ratio"}, "details.poisson_ratio"); }, ""});
-  add({"compression", "force_displacement", "N", "shape of the force-displacement curve (2.3.2)", false, true, nullptr,
-       "the compression result.json has no force-displacement curve to compare a shape with"});
+  // The curve itself is compression_curves.csv; its shape as two numbers a testing machine's record gives too.
+  add({"compression", "force_displacement_exponent", "1",
+       "shape of the force-displacement curve (2.3.2): n of F = k dl^n over the upper half of the loading (1 linear, "
+       "1.5 Hertzian)",
+       false, false,
+       [](const json& r) {
+         return summary_at(r, {"details", "force_displacement_exponent"}, "details.force_displacement_exponent");
+       },
+       ""});
+  add({"compression", "secant_to_tangent_modulus", "1",
+       "shape of the force-displacement curve (2.3.2): secant E at the end of the loading over the fitted E of eq. (6)",
+       false, false,
+       [](const json& r) {
+         return summary_at(r, {"details", "secant_to_tangent_modulus"}, "details.secant_to_tangent_modulus");
+       },
+       ""});
   // 2.3.3 restitution
   add({"restitution", "restitution", "1", "stalk-steel restitution from the filmed drop, eq. (7) (2.3.3)", true, false,
        headline, ""});
@@ -100,10 +131,14 @@ std::vector<ObservableSpec> make_catalogue() {
        false,
        [](const json& r) { return summary_at(r, {"details", "camera_velocity_ratio"}, "details.camera_velocity_ratio"); },
        ""});
-  add({"restitution", "rebound_angular_velocity", "rad/s", "angular velocity of the stalk after the rebound", false,
-       false, nullptr,
-       "restitution result.json has no camera-measured angular velocity (only the true rotation share of the rebound "
-       "energy); needs details.camera_rebound_angular_velocity"});
+  add({"restitution", "rebound_angular_velocity", "rad/s",
+       "angular velocity of the stalk after the rebound, about the camera axis, from the filmed blob's major axis",
+       false, false,
+       [](const json& r) {
+         return summary_at(r, {"details", "camera_rebound_angular_velocity"},
+                           "details.camera_rebound_angular_velocity");
+       },
+       ""});
   // 2.3.4 incline
   add({"incline", "static_friction", "1", "stalk-steel static friction mu_s = tan(gamma), eq. (8) (2.3.4)", true,
        false, headline, ""});
@@ -131,12 +166,15 @@ std::vector<ObservableSpec> make_catalogue() {
        [](const json& r) { return repose_view(r, "+Y", "left"); }, ""});
   add({"repose", "right_angle_y", "deg", "one-sided angle, right flank of the +Y view", false, false,
        [](const json& r) { return repose_view(r, "+Y", "right"); }, ""});
-  add({"repose", "pile_height", "m", "height of the pile above the chassis, from the images", false, false, nullptr,
-       no_pile_scale});
-  add({"repose", "base_radius", "m", "radius of the pile's base on the chassis, from the images", false, false,
-       nullptr, "repose result.json has no base radius; needs details.repeats[].views[].base_radius_m"});
-  add({"repose", "profile", "m", "pile profile: height against radius (CSV radius_m,height_m)", false, true, nullptr,
-       "repose result.json has no surface profile; needs a profile CSV artefact (radius_m,height_m) per view"});
+  add({"repose", "pile_height", "m", "height of the pile above the chassis' base line, from the images", false, false,
+       [](const json& r) { return summary_at(r, {"details", "pile_height"}, "details.pile_height"); }, ""});
+  add({"repose", "base_radius", "m",
+       "radius of the pile's base, from the images: half the distance between the fitted lines' toes", false, false,
+       [](const json& r) { return summary_at(r, {"details", "base_radius"}, "details.base_radius"); }, ""});
+  add({"repose", "profile", "m",
+       "pile profile from the images: height against radius (CSV radius_m,height_m,sd_m per repeat; the value read "
+       "is the number of CSVs, their names in its source)",
+       false, true, repose_profiles, ""});
   return c;
 }
 

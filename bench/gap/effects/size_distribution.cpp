@@ -8,8 +8,9 @@
 namespace calbench::gap {
 namespace {
 
-std::vector<std::string> overrides(const std::string&, const EffectValue& v, const config::Table&) {
-  return {assign("particle.size_min_factor", number_of(v))};
+std::vector<std::string> overrides(const std::string& test, const EffectValue& v, const config::Table&) {
+  // The repose test's pile is made of [particles] (many), the plate tests' of one [particle].
+  return {assign(test == "repose" ? "particles.size_min_factor" : "particle.size_min_factor", number_of(v))};
 }
 
 }  // namespace
@@ -18,7 +19,7 @@ const EffectRegistration size_distribution{
     {"size_distribution", "particle",
      "lower end of the uniform size factor of section 2.2.2 (0.5 to 1 times the 20 x 10 mm stalk)",
      {"size_min_factor", "1", "smallest size factor of the uniform size law (upper: 1)", 0.5, 0.3, 1.0, {}},
-     {"rolling", "incline", "density"},
+     {"rolling", "incline", "density", "repose"},
      overrides}};
 
 }  // namespace calbench::gap
