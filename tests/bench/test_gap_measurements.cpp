@@ -133,9 +133,11 @@ TEST_CASE("Observables are read from a lab test's result.json, and the ones it l
   CHECK(y.value == 30.0);
   CHECK(!y.sd);
   CHECK(!y.standard_error);
+  // Observables the fixture's result.json lacks are named as such, not silently dropped.
   CHECK(!by_name.at("pile_height").value);
-  CHECK_THAT(by_name.at("pile_height").missing, Contains("pile_height_m"));
-  CHECK_THAT(by_name.at("profile").missing, Contains("profile"));
+  CHECK_THAT(by_name.at("pile_height").missing, Contains("not in this result.json"));
+  CHECK(!by_name.at("profile").value);
+  CHECK_THAT(by_name.at("profile").missing, Contains("not in this result.json"));
 
   const nlohmann::json rolling = {{"test", "rolling"},
                                   {"mean", 0.2},
