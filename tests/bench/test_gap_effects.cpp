@@ -73,7 +73,7 @@ std::string cheapest(const gap::Effect& e) {
 const std::map<std::string, std::string> strong{
     {"moisture_cohesion", "0.01"},   {"rolling_model", "epsd"},      {"shape_level", "1"},
     {"size_distribution", "0.95"},   {"tilt_rate", "4"},             {"drop_height", "2"},
-    {"camera_axis_offset", "15"},    {"image_threshold", "64"},
+    {"camera_axis_offset", "15"},    {"image_threshold", "64"},      {"aspect_ratio", "2"},
 };
 
 void check_neutral(const gap::Effect& e) {
@@ -134,11 +134,20 @@ TEST_CASE("At its neutral value an effect sets each key to the value the baselin
             table = table.table(leaf.substr(0, dot));
             leaf = leaf.substr(dot + 1);
           }
-          if (key == "particle.size_min_factor" && !table.contains(leaf)) {
+          if ((key == "particle.size_min_factor" || key == "particles.size_min_factor") && !table.contains(leaf)) {
             // Left to the stalk template's size law by every baseline config.
-            const auto stalk = particle::load_stalk_template(
-                document.root().table("particle").string("template", particle::default_stalk_template));
+            const auto stalk = particle::load_stalk_template(document.root()
+                                                                 .table(key.substr(0, key.find('.')))
+                                                                 .string("template", particle::default_stalk_template));
             CHECK(stalk.size_law.min_factor == std::stod(value));
+            continue;
+          }
+          // Keys the repose config leaves to the code's default (data/lab/repose.toml names them in comments).
+          static const std::map<std::string, std::string> code_defaults{
+              {"views.tilt_deg", "0"}, {"measurement.threshold", "\"otsu\""},
+              {"particles.aspect_ratio_factor", "1"}, {"particle.aspect_ratio_factor", "1"}};
+          if (!table.contains(leaf) && code_defaults.count(key)) {
+            CHECK(code_defaults.at(key) == value);
             continue;
           }
           REQUIRE(table.contains(leaf));
@@ -173,7 +182,7 @@ TEST_CASE("Effect values are checked against their parameter, errors naming effe
 // One case per effect (a few seconds each at --quick); the first checks that none is left out.
 const std::vector<std::string> run_checked{"moisture_cohesion", "rolling_model", "shape_level", "size_distribution",
                                            "tilt_rate",         "drop_height",   "camera_axis_offset",
-                                           "image_threshold"};
+                                           "image_threshold",   "aspect_ratio"};
 
 TEST_CASE("Every effect on a test other than repose has a neutral-run case below", "[unit]") {
   std::vector<std::string> expected;
@@ -208,11 +217,67 @@ TEST_CASE("Camera axis offset 0 reproduces the restitution test exactly", "[phys
 TEST_CASE("Otsu's threshold set explicitly reproduces the restitution test exactly", "[physics]") {
   check_neutral(gap::find_effect("image_threshold"));
 }
+TEST_CASE("Aspect ratio factor 1 reproduces the restitution test exactly", "[physics]") {
+  check_neutral(gap::find_effect("aspect_ratio"));
+}
 
-TEST_CASE("Repose-only effects at their neutral values reproduce a quick repose pile exactly", "[slow]") {
+namespace {
+
+// A repose pile cheap enough for the default suite (a few seconds): the --quick pile with fewer
+// stalks on a smaller paved chassis; every stage still runs (fill, settle, lift, rest, views, fits).
+const std::vector<std::string> cheap_repose{"particles.count=120", "apparatus.chassis_diameter=0.22",
+                                            "apparatus.chassis_attempts=4000", "views.field_width=0.2",
+                                            "views.width_px=800", "views.height_px=300"};
+
+json run_cheap_repose(std::vector<std::string> sets, const std::string& label) {
+  sets.insert(sets.begin(), cheap_repose.begin(), cheap_repose.end());
+  return run_quick("repose", sets, label);
+}
+
+// Away from neutral, on the cheap pile: each must move the angle, else its neutral run proves nothing.
+const std::map<std::string, std::string> strong_on_repose{
+    {"moisture_cohesion", "0.3"}, {"size_distribution", "0.95"}, {"image_threshold", "64"},
+    {"camera_tilt", "8"},         {"fill_height", "2.4"},        {"lift_speed", "4"},
+    {"substrate", "none"},        {"fit_band", "0.1"},           {"rolling_model", "epsd"},
+    {"shape_level", "1"},         {"aspect_ratio", "2"}};
+
+}  // namespace
+
+TEST_CASE("Every effect on the repose test is neutral together on a cheap pile, and each one alone moves it",
+          "[physics]") {
+  const json base = run_cheap_repose({}, "cheap-baseline");
+  std::vector<std::pair<const gap::Effect*, gap::EffectValue>> neutral;
+  std::vector<std::string> names;
+  for (const auto& e : gap::effects())
+    if (std::find(e.tests.begin(), e.tests.end(), "repose") != e.tests.end()) {
+      neutral.emplace_back(&gap::find_effect(e.name), e.parameter.neutral);
+      names.push_back(e.name);
+    }
+  // All neutral values at once: a single run, since an exact match cannot come from effects
+  // cancelling each other (the [slow] case below runs each alone on the full quick pile).
+  const auto sets = gap::effect_overrides("repose", true, neutral);
+  CHECK(sets.size() >= names.size());
+  CHECK(comparable(run_cheap_repose(sets, "cheap-neutral")) == comparable(base));
+  // Each new or newly repose-touching effect away from neutral (the others are checked on their
+  // cheapest test above or by the sweep of bench/lab/repose_sweep.csv).
+  for (const char* name :
+       {"moisture_cohesion", "size_distribution", "image_threshold", "camera_tilt", "fill_height", "aspect_ratio"}) {
+    INFO(name);
+    const auto& e = gap::find_effect(name);
+    REQUIRE(std::find(names.begin(), names.end(), name) != names.end());
+    const json moved = run_cheap_repose(
+        gap::effect_overrides("repose", true, {{&e, gap::parse_effect_value(e, strong_on_repose.at(name))}}),
+        std::string("cheap-") + name);
+    CHECK(moved["samples"] != base["samples"]);
+  }
+  for (const auto& n : names) CHECK(strong_on_repose.count(n) == 1);
+}
+
+TEST_CASE("Every effect on the repose test alone at its neutral value reproduces a quick repose pile exactly",
+          "[slow]") {
   const json& base = baseline("repose");
   for (const auto& e : gap::effects()) {
-    if (!cheapest(e).empty()) continue;
+    if (std::find(e.tests.begin(), e.tests.end(), "repose") == e.tests.end()) continue;
     INFO(e.name);
     const auto sets = gap::effect_overrides("repose", true, {{&e, e.parameter.neutral}});
     CHECK(comparable(run_quick("repose", sets, e.name + "-neutral")) == comparable(base));
