@@ -3,14 +3,24 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "bench/io/files.hpp"
+#include "bench/io/rsm_json.hpp"
+
 namespace calbench::campaign {
 namespace cal = calbench::calibration;
+using ojson = nlohmann::ordered_json;
 
 namespace {
 std::string exact(double v) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.17g", v);
   return buf;
+}
+
+ojson named(const std::vector<cal::Factor>& f, const Eigen::VectorXd& v) {
+  ojson j = ojson::object();
+  for (std::size_t i = 0; i < f.size(); ++i) j[f[i].name] = v(static_cast<Eigen::Index>(i));
+  return j;
 }
 }  // namespace
 
@@ -75,6 +85,61 @@ CampaignAnalysis analyze_campaign(const CampaignFolder& folder) {
   oo.seed = c.optimizer_seed;
   out.optimum = cal::optimize_desirability(p, oo);
   out.optimized = true;
+  return out;
+}
+
+ojson analysis_json(const CampaignFolder& folder, const CampaignAnalysis& ca) {
+  ojson j = io::analysis_to_json(ca.analysis, (folder.dir / "campaign.sqlite").string());
+  j["folder"] = folder.dir.string();
+  j["campaign"] = folder.campaign.name;
+  j["run_ids"] = ca.run_ids;
+  if (!ca.optimized) return j;
+  const auto& p = ca.problem;
+  const auto& r = ca.optimum;
+  ojson bounds = ojson::object();
+  for (std::size_t i = 0; i < p.factors.size(); ++i) {
+    const auto ii = static_cast<Eigen::Index>(i);
+    bounds[p.factors[i].name] = {{"low", p.factors[i].to_actual(p.lower(ii))},
+                                 {"high", p.factors[i].to_actual(p.upper(ii))}};
+  }
+  auto sols = ojson::array();
+  for (std::size_t s = 0; s < std::min<std::size_t>(r.solutions.size(), 10); ++s) {
+    const auto& sol = r.solutions[s];
+    sols.push_back({{"rank", s + 1},
+                    {"factors", named(p.factors, sol.actual)},
+                    {"coded", named(p.factors, sol.coded)},
+                    {"predicted", sol.predicted(0)},
+                    {"desirability", sol.desirability},
+                    {"starts", sol.starts}});
+  }
+  ojson ranges = ojson::object();
+  for (std::size_t i = 0; i < p.factors.size(); ++i) {
+    const auto ii = static_cast<Eigen::Index>(i);
+    ranges[p.factors[i].name] = {{"low", r.optimal_set.actual_min(ii)}, {"high", r.optimal_set.actual_max(ii)}};
+  }
+  j["optimization"] = {{"target", p.goals[0].target},
+                       {"goal", {{"lower", p.goals[0].lower}, {"upper", p.goals[0].upper}}},
+                       {"bounds", bounds},
+                       {"starts", r.starts},
+                       {"seed", folder.campaign.optimizer_seed},
+                       {"solutions", sols},
+                       {"surface",
+                        {{"is_surface", r.optimal_set.is_surface},
+                         {"dimension", r.optimal_set.dimension},
+                         {"factor_ranges", ranges}}}};
+  const auto& best = r.solutions.front();
+  j["optimum"] = {{"factors", named(p.factors, best.actual)},
+                  {"coded", named(p.factors, best.coded)},
+                  {"predicted", best.predicted(0)},
+                  {"desirability", best.desirability}};
+  return j;
+}
+
+StoredAnalysis store_analysis(CampaignFolder& folder) {
+  StoredAnalysis out{analyze_campaign(folder), {}};
+  out.json = analysis_json(folder, out.analysis);
+  folder.db.set_analysis_json(out.json.dump());
+  io::write_file_atomically(folder.dir / "analysis.json", out.json.dump(2) + "\n");
   return out;
 }
 

@@ -5,7 +5,19 @@
 // the equation in coded and actual units, then the desirability search for the target within the
 // bounds (eq. (11); calibration/optimize/optimizer.hpp), whose best solution is the optimum the
 // verification runs use. Through the libraries only: nothing here runs a simulation.
+//
+// The analysis JSON (a public interface: what `calbench campaign analyze --json` prints, what the
+// database keeps in campaign.analysis_json and DIR/analysis.json holds; `campaign verify`,
+// `calibrate` and `reproduce` read its optimum from the database): everything of `rsm analyze
+// --json` (bench/io/rsm_json.hpp), plus folder, campaign, run_ids (the rows fitted), and with a
+// target: optimization {target, goal {lower, upper}, bounds {SYMBOL: {low, high}}, starts, seed,
+// solutions [{rank, factors, coded, predicted, desirability, starts}] (the best 10), surface
+// {is_surface, dimension, factor_ranges}} and optimum {factors, coded, predicted, desirability}
+// (solution 1). One function builds it and one stores it, so every command that analyses a
+// campaign leaves the same bytes.
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "bench/campaign/runner.hpp"
 #include "calibration/optimize/optimizer.hpp"
@@ -23,6 +35,18 @@ struct CampaignAnalysis {
 
 /// Throws std::invalid_argument naming the folder when too few design runs are done for the model.
 CampaignAnalysis analyze_campaign(const CampaignFolder& folder);
+
+/// The analysis JSON of `analysis` (described above), keys in a fixed order.
+nlohmann::ordered_json analysis_json(const CampaignFolder& folder, const CampaignAnalysis& analysis);
+
+struct StoredAnalysis {
+  CampaignAnalysis analysis;
+  nlohmann::ordered_json json;
+};
+
+/// analyze_campaign, then the JSON written to the database (json.dump()) and to DIR/analysis.json
+/// (json.dump(2) and a newline, atomically). The caller holds the folder's lock if others may run it.
+StoredAnalysis store_analysis(CampaignFolder& folder);
 
 /// The table the fit reads: coded factor columns and the response, one row per done design run.
 calibration::DataTable design_table(const CampaignFolder& folder, std::vector<int>* run_ids = nullptr);

@@ -1,12 +1,7 @@
 #include "bench/campaign/distributed.hpp"
 
-#include <sys/wait.h>
-
-#include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
@@ -14,40 +9,11 @@
 #include "bench/campaign/analysis.hpp"
 
 namespace calbench::campaign {
-namespace fs = std::filesystem;
 
 namespace {
 
 double now_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-std::string text_of(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string s = ss.str();
-  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
-  return s;
-}
-
-// `calbench campaign analyze DIR --json` as a child: the command's own code stores the analysis, so
-// a campaign calibrated here and one analysed by hand hold the same JSON. It runs while this process
-// waits, so the database still has one writer at a time, on this machine.
-void analyze_in_child(const CampaignFolder& folder, const fs::path& exe) {
-  const fs::path log = fs::absolute(folder.dir) / "analysis_log";
-  const LaunchedRun child = launch_run(exe, {"campaign", "analyze", fs::absolute(folder.dir).string(), "--json"}, log);
-  int status = 0;
-  while (waitpid(child.pid, &status, 0) < 0)
-    if (errno != EINTR) throw std::runtime_error("waitpid failed for `calbench campaign analyze`");
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return;
-  const std::string err = text_of(log / "stderr.log");
-  const std::string what = "`calbench campaign analyze " + folder.dir.string() + "` " +
-                           (WIFSIGNALED(status) ? "was killed by signal " + std::to_string(WTERMSIG(status))
-                                                : "ended with status " + std::to_string(WEXITSTATUS(status))) +
-                           (err.empty() ? "" : ": " + err);
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 2) throw std::invalid_argument(what);
-  throw std::runtime_error(what);
 }
 
 // As `calbench campaign verify`: the optimum's coded settings as stored, the rows added once.
@@ -73,8 +39,7 @@ void add_verification_runs(CampaignFolder& folder, const std::string& analysis_j
 
 }  // namespace
 
-CalibrationReport calibrate(CampaignFolder& folder, const RunnerOptions& options, const PendingRunner& run,
-                            const fs::path& exe) {
+CalibrationReport calibrate(CampaignFolder& folder, const RunnerOptions& options, const PendingRunner& run) {
   const double start = now_seconds();
   CalibrationReport report;
   // Only the design runs first: verification rows of an earlier session wait for the analysis,
@@ -93,10 +58,8 @@ CalibrationReport calibrate(CampaignFolder& folder, const RunnerOptions& options
                                   std::to_string(design.pending + design.running) + " design runs are unfinished");
     report.design.counts = folder.db.counts();
   }
-  analyze_in_child(folder, exe);
-  const auto stored = folder.db.analysis_json();
-  if (!stored) throw std::runtime_error(folder.dir.string() + ": `campaign analyze` stored no analysis");
-  report.analysis_json = *stored;
+  // In this process: the analysis is pure statistics, and the function `campaign analyze` stores with.
+  report.analysis_json = store_analysis(folder).json.dump();
   if (folder.campaign.target) {
     add_verification_runs(folder, report.analysis_json);
     RunnerOptions verify = options;

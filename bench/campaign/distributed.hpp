@@ -32,12 +32,11 @@ struct CalibrationReport {
 };
 
 /// The design runs, then the analysis, then (with a target) the verification runs, each batch of
-/// runs through `run`. The analysis is `calbench campaign analyze DIR --json` run as a child of
-/// this process (`exe`), so its fit, optimum and stored JSON are those of the command itself; its
-/// stdout and stderr go to DIR/analysis_log/. Throws std::invalid_argument naming the folder when
-/// the analysis rejects the done runs (too few for the model, a constant response), or when the
-/// verification runs in the database belong to another optimum.
-CalibrationReport calibrate(CampaignFolder& folder, const RunnerOptions& options, const PendingRunner& run,
-                            const std::filesystem::path& exe);
+/// runs through `run`. The analysis is store_analysis (bench/campaign/analysis.hpp), the function
+/// `calbench campaign analyze` stores with, so the fit, optimum and stored JSON are the command's.
+/// Throws std::invalid_argument naming the folder when the analysis rejects the done runs (too few
+/// for the model, a constant response), or when the verification runs in the database belong to
+/// another optimum.
+CalibrationReport calibrate(CampaignFolder& folder, const RunnerOptions& options, const PendingRunner& run);
 
 }  // namespace calbench::campaign

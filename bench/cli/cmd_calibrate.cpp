@@ -33,7 +33,6 @@
 namespace calbench::cli {
 namespace {
 
-namespace fs = std::filesystem;
 namespace cp = calbench::campaign;
 using ojson = nlohmann::ordered_json;
 
@@ -135,7 +134,7 @@ cp::RunnerOptions runner_options(const Args& a) {
 void run_serial(const Args& a) {
   auto folder = open_or_create(a);
   cp::CampaignLock lock(folder.dir);
-  const auto report = cp::calibrate(folder, runner_options(a), cp::run_pending, fs::read_symlink("/proc/self/exe"));
+  const auto report = cp::calibrate(folder, runner_options(a), cp::run_pending);
   print(a, folder, report, Mode{});
 }
 
@@ -154,8 +153,7 @@ void run_mpi(const Args& a, const cp::mpi::Session& session) {
     cp::CampaignLock lock(folder.dir);
     const auto report = cp::calibrate(
         folder, runner_options(a),
-        [&](cp::CampaignFolder& f, const cp::RunnerOptions& o) { return master.run_pending(f, o); },
-        fs::read_symlink("/proc/self/exe"));
+        [&](cp::CampaignFolder& f, const cp::RunnerOptions& o) { return master.run_pending(f, o); });
     master.stop_workers();
     print(a, folder, report, Mode{"mpi", session.size(), &master.runs_per_rank()});
   } catch (const std::exception& e) {

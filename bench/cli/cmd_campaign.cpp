@@ -12,12 +12,9 @@
 //            cores / threads at once; null if unknown), runs [{run_id, kind, point, point_type,
 //            replicate, seed, status, attempts, response, factors {SYMBOL: actual}, coded {SYMBOL: coded},
 //            started, finished, wall_seconds, artefacts, error}]
-//   analyze  everything of `rsm analyze --json` (bench/cli/rsm_json.hpp), plus folder, campaign,
-//            run_ids (the rows fitted), and with a target: optimization {target, goal {lower, upper},
-//            bounds {SYMBOL: {low, high}}, starts, seed, solutions [{rank, factors, coded, predicted,
-//            desirability, starts}], surface {is_surface, dimension, factor_ranges}} and optimum
-//            {factors, coded, predicted, desirability} (solution 1). Stored in the database
-//            (campaign.analysis_json) and in analysis.json.
+//   analyze  the campaign's analysis JSON (keys in bench/campaign/analysis.hpp): everything of `rsm
+//            analyze --json`, plus folder, campaign, run_ids, and with a target optimization and
+//            optimum. Stored in the database (campaign.analysis_json) and in analysis.json.
 //   verify   folder, campaign, target, optimum {factors, coded, predicted}, runs [{run_id, seed, status,
 //            response, relative_error}], done, failed, mean, sd, relative_error_of_mean,
 //            mean_absolute_relative_error (relative errors are (Y - target) / target)
@@ -35,13 +32,11 @@
 #include "bench/campaign/runner.hpp"
 #include "bench/cli/campaign_json.hpp"
 #include "bench/cli/command.hpp"
-#include "bench/cli/rsm_json.hpp"
 
 namespace calbench::cli {
 namespace {
 
 namespace fs = std::filesystem;
-namespace cal = calbench::calibration;
 namespace cp = calbench::campaign;
 using ojson = nlohmann::ordered_json;
 
@@ -67,12 +62,6 @@ ojson counts_json(const cp::StatusCounts& c) {
 ojson named(const cp::Campaign& c, const std::vector<double>& v) {
   ojson j = ojson::object();
   for (std::size_t i = 0; i < c.factors.size(); ++i) j[c.factors[i].symbol] = v[i];
-  return j;
-}
-
-ojson named(const std::vector<cal::Factor>& f, const Eigen::VectorXd& v) {
-  ojson j = ojson::object();
-  for (std::size_t i = 0; i < f.size(); ++i) j[f[i].name] = v(static_cast<Eigen::Index>(i));
   return j;
 }
 
@@ -176,61 +165,12 @@ void status_command(const Args& a) {
       std::cout << "  run " << r.run_id << " failed (" << r.artefacts << "): " << r.error.substr(0, 400) << '\n';
 }
 
-ojson analyze_json(const cp::CampaignFolder& folder, const cp::CampaignAnalysis& ca) {
-  ojson j = analysis_to_json(ca.analysis, (folder.dir / "campaign.sqlite").string());
-  j["folder"] = folder.dir.string();
-  j["campaign"] = folder.campaign.name;
-  j["run_ids"] = ca.run_ids;
-  if (!ca.optimized) return j;
-  const auto& p = ca.problem;
-  const auto& r = ca.optimum;
-  ojson bounds = ojson::object();
-  for (std::size_t i = 0; i < p.factors.size(); ++i) {
-    const auto ii = static_cast<Eigen::Index>(i);
-    bounds[p.factors[i].name] = {{"low", p.factors[i].to_actual(p.lower(ii))},
-                                 {"high", p.factors[i].to_actual(p.upper(ii))}};
-  }
-  auto sols = ojson::array();
-  for (std::size_t s = 0; s < std::min<std::size_t>(r.solutions.size(), 10); ++s) {
-    const auto& sol = r.solutions[s];
-    sols.push_back({{"rank", s + 1},
-                    {"factors", named(p.factors, sol.actual)},
-                    {"coded", named(p.factors, sol.coded)},
-                    {"predicted", sol.predicted(0)},
-                    {"desirability", sol.desirability},
-                    {"starts", sol.starts}});
-  }
-  ojson ranges = ojson::object();
-  for (std::size_t i = 0; i < p.factors.size(); ++i) {
-    const auto ii = static_cast<Eigen::Index>(i);
-    ranges[p.factors[i].name] = {{"low", r.optimal_set.actual_min(ii)}, {"high", r.optimal_set.actual_max(ii)}};
-  }
-  j["optimization"] = {{"target", p.goals[0].target},
-                       {"goal", {{"lower", p.goals[0].lower}, {"upper", p.goals[0].upper}}},
-                       {"bounds", bounds},
-                       {"starts", r.starts},
-                       {"seed", folder.campaign.optimizer_seed},
-                       {"solutions", sols},
-                       {"surface",
-                        {{"is_surface", r.optimal_set.is_surface},
-                         {"dimension", r.optimal_set.dimension},
-                         {"factor_ranges", ranges}}}};
-  const auto& best = r.solutions.front();
-  j["optimum"] = {{"factors", named(p.factors, best.actual)},
-                  {"coded", named(p.factors, best.coded)},
-                  {"predicted", best.predicted(0)},
-                  {"desirability", best.desirability}};
-  return j;
-}
-
 void analyze_command(const Args& a) {
   auto folder = cp::open_campaign_folder(a.target);
-  const auto ca = cp::analyze_campaign(folder);
-  const ojson j = analyze_json(folder, ca);
-  folder.db.set_analysis_json(j.dump());
-  write_file_atomically(folder.dir / "analysis.json", j.dump(2) + "\n");
+  const auto stored = cp::store_analysis(folder);
+  const auto& ca = stored.analysis;
   if (a.json) {
-    std::cout << j.dump(2) << '\n';
+    std::cout << stored.json.dump(2) << '\n';
     return;
   }
   const auto& an = ca.analysis;

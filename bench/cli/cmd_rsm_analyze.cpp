@@ -1,7 +1,7 @@
 // `calbench rsm analyze FILE.csv --response COLUMN`: fit a polynomial response surface to a table
 // of runs and print it as Design-Expert does (ANOVA with partial sums of squares, lack of fit, fit
 // statistics, coefficients, the model in coded and actual units), or as JSON (--json; keys in
-// bench/cli/rsm_json.hpp). How the factor columns and their coding are found is documented in
+// bench/io/rsm_json.hpp). How the factor columns and their coding are found is documented in
 // calibration/rsm/analysis.hpp; a design file of `calbench rsm design` carries its coding.
 #include <algorithm>
 #include <cmath>
@@ -11,7 +11,7 @@
 #include <sstream>
 
 #include "bench/cli/command.hpp"
-#include "bench/cli/rsm_json.hpp"
+#include "bench/io/rsm_json.hpp"
 #include "bench/cli/rsm_model_options.hpp"
 #include "calibration/rsm/analysis.hpp"
 #include "calibration/rsm/response_curves.hpp"
@@ -20,6 +20,9 @@ namespace calbench::cli {
 namespace {
 
 namespace cal = calbench::calibration;
+using io::analysis_to_json;
+using io::curve_to_json;
+using io::grid_to_json;
 
 struct AnalyzeArgs : ModelArgs {
   int curves = 0;

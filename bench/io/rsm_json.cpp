@@ -1,8 +1,8 @@
-#include "bench/cli/rsm_json.hpp"
+#include "bench/io/rsm_json.hpp"
 
 #include <cmath>
 
-namespace calbench::cli {
+namespace calbench::io {
 
 namespace cal = calbench::calibration;
 using json = nlohmann::ordered_json;
@@ -127,4 +127,4 @@ json grid_to_json(const cal::ResponseGrid& grid) {
           {"response", rows}};
 }
 
-}  // namespace calbench::cli
+}  // namespace calbench::io

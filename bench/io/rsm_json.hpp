@@ -18,11 +18,11 @@
 #include "calibration/rsm/analysis.hpp"
 #include "calibration/rsm/response_curves.hpp"
 
-namespace calbench::cli {
+namespace calbench::io {
 
 nlohmann::ordered_json analysis_to_json(const calibration::Analysis& analysis, const std::string& file);
 
 nlohmann::ordered_json curve_to_json(const calibration::ResponseCurve& curve);
 nlohmann::ordered_json grid_to_json(const calibration::ResponseGrid& grid);
 
-}  // namespace calbench::cli
+}  // namespace calbench::io
