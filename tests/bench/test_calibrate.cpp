@@ -13,6 +13,7 @@
 #include "bench/campaign/database.hpp"
 #include "bench/io/files.hpp"
 #include "tests/support/run_command.hpp"
+#include "tests/support/small_campaign.hpp"
 
 namespace cp = calbench::campaign;
 namespace fs = std::filesystem;
@@ -20,37 +21,14 @@ using calbench::test::run_calbench;
 
 namespace {
 
-std::string tiny_campaign() {
-  return R"(
-[campaign]
-name = "tiny_calibrate"
-test = "density"
-response = "difference"
-quick = true
-sets = ["bulk.enabled=false", "particle.level=coarse", "samples=2", "immersion.cells_per_diameter=20"]
-seed = 3
-[design]
-kind = "factorial"
-levels = 2
-center_points = 1
-[[factor]]
-symbol = "A"
-key = "material.particle_density"
-low = 300
-high = 350
-[[factor]]
-symbol = "B"
-key = "material.plate_density"
-low = 7000
-high = 8000
-[analysis]
-model = "linear"
-[target]
-value = 10.0
-[verification]
-runs = 2
-seed = 900
-)";
+calbench::test::SmallCampaign tiny_campaign() {
+  calbench::test::SmallCampaign c;
+  c.name = "tiny_calibrate";
+  c.response_name = false;
+  c.seed = 3;
+  c.target = true;
+  c.verification_seed = 900;
+  return c;
 }
 
 // A run's result JSON as two runs of the same simulation share it: without the run's own folder
@@ -76,7 +54,7 @@ TEST_CASE("calbench calibrate stores what campaign run, analyze and verify store
           "[cli]") {
   calbench::test::TemporaryFolder tmp;
   const auto file = tmp.path / "tiny.toml";
-  calbench::io::write_file_atomically(file, tiny_campaign());
+  calbench::test::write_small_campaign(file, tiny_campaign());
   const auto one = tmp.path / "one", steps = tmp.path / "steps";
 
   const auto c = run_calbench("calibrate \"" + file.string() + "\" --out \"" + one.string() + "\" --json --no-progress");
@@ -115,6 +93,13 @@ TEST_CASE("calbench calibrate stores what campaign run, analyze and verify store
   CHECK(aa["coefficients"] == ab["coefficients"]);
   CHECK(aa["optimum"] == ab["optimum"]);
   CHECK(fs::exists(one / "analysis.json"));
+  // calibrate stores the analysis in this process, with the function `campaign analyze` uses: the
+  // command finds the same bytes in analysis.json and the database.
+  const std::string stored = calbench::io::read_file(one / "analysis.json");
+  const auto re = run_calbench("campaign analyze \"" + one.string() + "\" --json");
+  REQUIRE(re.status == 0);
+  CHECK(re.out == stored);
+  CHECK(*a.analysis_json() == nlohmann::ordered_json::parse(stored).dump());
 
   // The verification summary is `campaign verify --json`'s.
   const auto v = run_calbench("campaign verify \"" + one.string() + "\" --json --no-progress");

@@ -25,6 +25,7 @@
 #include "bench/campaign/database.hpp"
 #include "bench/io/files.hpp"
 #include "tests/support/run_command.hpp"
+#include "tests/support/small_campaign.hpp"
 
 extern char** environ;
 
@@ -35,34 +36,14 @@ using calbench::test::run_calbench;
 namespace {
 
 // 2^2 factorial + 1 centre run of the immersion density; with a target, 2 verification runs.
-std::string tiny_campaign(bool with_target) {
-  std::string text = R"(
-[campaign]
-name = "tiny_mpi"
-test = "density"
-response = "difference"
-quick = true
-sets = ["bulk.enabled=false", "particle.level=coarse", "samples=2", "immersion.cells_per_diameter=20"]
-seed = 11
-[design]
-kind = "factorial"
-levels = 2
-center_points = 1
-[[factor]]
-symbol = "A"
-key = "material.particle_density"
-low = 300
-high = 350
-[[factor]]
-symbol = "B"
-key = "material.plate_density"
-low = 7000
-high = 8000
-[analysis]
-model = "linear"
-)";
-  if (with_target) text += "[target]\nvalue = 10.0\n[verification]\nruns = 2\nseed = 700\n";
-  return text;
+calbench::test::SmallCampaign tiny_campaign(bool with_target) {
+  calbench::test::SmallCampaign c;
+  c.name = "tiny_mpi";
+  c.response_name = false;
+  c.seed = 11;
+  c.target = with_target;
+  c.verification_seed = 700;
+  return c;
 }
 
 std::string mpirun_path() {
@@ -180,7 +161,7 @@ TEST_CASE("mpirun -np 3 calbench calibrate leaves the same runs, fit, optimum an
   }
   calbench::test::TemporaryFolder tmp;
   const auto file = tmp.path / "tiny.toml";
-  calbench::io::write_file_atomically(file, tiny_campaign(true));
+  calbench::test::write_small_campaign(file, tiny_campaign(true));
   const auto serial_dir = tmp.path / "serial", mpi_dir = tmp.path / "mpi";
 
   const auto serial = run_calbench("calibrate \"" + file.string() + "\" --out \"" + serial_dir.string() +
@@ -251,7 +232,7 @@ TEST_CASE("A worker rank killed with SIGKILL loses only its current run and the 
   }
   calbench::test::TemporaryFolder tmp;
   const auto file = tmp.path / "tiny.toml";
-  calbench::io::write_file_atomically(file, tiny_campaign(true));
+  calbench::test::write_small_campaign(file, tiny_campaign(true));
   const auto dir = tmp.path / "camp";
   const auto db_file = dir / "campaign.sqlite";
 

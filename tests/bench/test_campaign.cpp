@@ -13,31 +13,21 @@
 #include "bench/io/files.hpp"
 #include "data/embedded.hpp"
 #include "tests/support/run_command.hpp"
+#include "tests/support/small_campaign.hpp"
 
 namespace cp = calbench::campaign;
 
 namespace {
 
-const char* small_campaign = R"(
-[campaign]
-name = "small"
-test = "density"
-response = "mean"
-[design]
-kind = "factorial"
-levels = 2
-center_points = 1
-[[factor]]
-symbol = "A"
-key = "material.particle_density"
-low = 300
-high = 350
-[[factor]]
-symbol = "B"
-key = "material.plate_density"
-low = 7000
-high = 8000
-)";
+// The tests' small campaign as a plain file: no fidelity sets, the default (quadratic) model, no target.
+const std::string small_campaign = [] {
+  calbench::test::SmallCampaign c;
+  c.response = "mean";
+  c.response_name = false;
+  c.lowest_fidelity = false;
+  c.linear = false;
+  return calbench::test::small_campaign_toml(c);
+}();
 
 }  // namespace
 

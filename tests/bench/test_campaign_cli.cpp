@@ -20,6 +20,7 @@
 #include "bench/campaign/database.hpp"
 #include "bench/io/files.hpp"
 #include "tests/support/run_command.hpp"
+#include "tests/support/small_campaign.hpp"
 
 extern char** environ;
 
@@ -28,34 +29,13 @@ using calbench::test::run_calbench;
 
 namespace {
 
-// Particle density by immersion at the lowest fidelity (no pour). The response `difference` is the
-// measured density minus the input particle density, so it depends on the factor A.
-std::string tiny_campaign(int center_points, const std::string& extra = "") {
-  return R"(
-[campaign]
-name = "tiny"
-test = "density"
-response = "difference"
-response_name = "Y"
-quick = true
-sets = ["bulk.enabled=false", "particle.level=coarse", "samples=2", "immersion.cells_per_diameter=20"]
-[design]
-kind = "factorial"
-levels = 2
-center_points = )" + std::to_string(center_points) + R"(
-[[factor]]
-symbol = "A"
-key = "material.particle_density"
-low = 300
-high = 350
-[[factor]]
-symbol = "B"
-key = "material.plate_density"
-low = 7000
-high = 8000
-[analysis]
-model = "linear"
-)" + extra;
+// The tests' small campaign (tests/support/small_campaign.hpp) with `center_points` centre runs.
+std::string tiny_campaign(int center_points, bool target = false) {
+  calbench::test::SmallCampaign c;
+  c.name = "tiny";
+  c.center_points = center_points;
+  c.target = target;
+  return calbench::test::small_campaign_toml(c);
 }
 
 struct Snapshot {
@@ -169,7 +149,7 @@ TEST_CASE("A campaign runner killed with SIGKILL mid-run is resumed without redo
 TEST_CASE("campaign analyze fits the stored runs and verify runs at its optimum with relative errors", "[cli]") {
   calbench::test::TemporaryFolder tmp;
   const auto file = tmp.path / "tiny.toml";
-  calbench::io::write_file_atomically(file, tiny_campaign(1, "[target]\nvalue = 10.0\n[verification]\nruns = 2\nseed = 500\n"));
+  calbench::io::write_file_atomically(file, tiny_campaign(1, true));
   const auto dir = tmp.path / "camp";
   const auto run = run_calbench("campaign run \"" + file.string() + "\" --out \"" + dir.string() + "\" --json --no-progress");
   INFO(run.err);
