@@ -1,0 +1,108 @@
+// `calbench gap validate` (bench/cli/cmd_gap_validate.cpp) end to end on a small suite: the three
+// cheap lab tests at --quick, three effects that touch them at full strength, and a control, each
+// diagnosed blind against the same three candidates. The suite's figures are asserted, not only its
+// shape: on effects this strong the diagnosis must name each one.
+//
+// [slow], not [cli], as measured: 8.7 min wall (3.0 min user CPU) on the loaded 2-core machine, far
+// over the default suite's budget. And it FAILS at the bar it holds, on the diagnosis as it stands
+// (top-1 1/3: only tilt_rate=4 is named): at moisture_cohesion = 0.5 J/m^2 the quick incline and
+// rolling tests give no observables at all, so the "real" data hold restitution only and the
+// signature's probes (1/6, 1/2) are empty; rolling_model = epsd moves chi2 less than the control's
+// seed-to-seed noise does (chi2 23.6 against the control's 32.4 on 8 observables). Findings for the
+// diagnosis, reported; the bar is not lowered.
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "tests/support/run_command.hpp"
+
+using calbench::test::run_calbench;
+using calbench::test::TemporaryFolder;
+using Catch::Matchers::Contains;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+TEST_CASE("gap validate names each strong hidden effect blind, raises no false alarm, and resumes without rerunning",
+          "[slow]") {
+  TemporaryFolder folder;
+  const auto out = folder.path / "validation";
+  const std::string arguments =
+      "gap validate --quick --tests restitution,incline,rolling --effects tilt_rate,moisture_cohesion,rolling_model "
+      "--candidates tilt_rate,moisture_cohesion,rolling_model --strengths full --controls 1 --seed 3 --confirm 1 "
+      "--jobs 2 --json --out \"" + out.string() + "\"";
+  const auto r = run_calbench(arguments);
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+
+  // Structure: four cases, each with its answer; the scores; every output file.
+  REQUIRE(j["cases"].size() == 4);
+  std::vector<std::string> ids;
+  for (const auto& c : j["cases"]) {
+    ids.push_back(c["id"]);
+    CHECK(c.contains("answer"));
+    CHECK(c["ranking"].size() == 3);
+    CHECK(c["n_observables"].get<int>() > 0);
+  }
+  CHECK(ids == std::vector<std::string>{"moisture_cohesion=0.5", "rolling_model=epsd", "tilt_rate=4", "control-1"});
+  CHECK(j["confusion"]["rows"] ==
+        nlohmann::json::array({"moisture_cohesion", "rolling_model", "tilt_rate", "control"}));
+  CHECK(j["confusion"]["columns"] ==
+        nlohmann::json::array({"tilt_rate", "moisture_cohesion", "rolling_model", "none"}));
+  for (const char* file : {"validation.json", "cases.csv", "confusion.csv", "summary.txt", "plan.json"})
+    CHECK(fs::exists(out / file));
+  if (std::system("which gnuplot > /dev/null 2>&1") == 0) CHECK(fs::exists(out / "confusion.png"));
+  CHECK(nlohmann::json::parse(slurp(out / "validation.json")) == j);
+  // What the diagnosis saw does not name the effect; the synthetic runs that do are gone.
+  const std::string seen = slurp(out / "cases" / "tilt_rate=4" / "measurements.toml");
+  CHECK_THAT(seen, !Contains("tilt") && !Contains("plate."));
+  CHECK(!fs::exists(out / "synth" / "tilt_rate=4"));
+
+  // The result: these effects are strong and the three tests see them (README, gap synth blind
+  // check), so the diagnosis must name every one, and say none on the control.
+  CHECK(j["top1"] == 1.0);
+  CHECK(j["top2"] == 1.0);
+  CHECK(j["false_alarms"] == 0);
+  CHECK(j["confusion"]["counts"]["control"]["none"] == 1);
+  for (const auto& c : j["cases"])
+    if (!c["effect"].is_null()) CHECK(c["gap_removed"].get<double>() > 0.5);
+
+  // Resumed: every case is found done, nothing is simulated again, the figures are the same.
+  const auto start = std::chrono::steady_clock::now();
+  const auto again = run_calbench(arguments);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  INFO(again.err);
+  REQUIRE(again.status == 0);
+  CHECK_THAT(again.err, Contains("4 cases (4 done before)"));
+  CHECK(nlohmann::json::parse(again.out) == j);
+  CHECK(seconds < 10.0);
+
+  // Other settings in the same folder are refused rather than mixed in.
+  const auto other = run_calbench("gap validate --quick --tests restitution,incline,rolling --seed 4 --out \"" +
+                                  out.string() + "\"");
+  CHECK(other.status == 2);
+  CHECK_THAT(other.err, Contains("plan.json") && Contains("other settings"));
+}
+
+TEST_CASE("gap validate refuses an effect that touches none of the measured tests, before any simulation", "[cli]") {
+  TemporaryFolder folder;
+  const auto r = run_calbench("gap validate --quick --tests incline --effects substrate --out \"" +
+                              (folder.path / "v").string() + "\"");
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Contains("'substrate' touches none of the measured tests (incline)"));
+  CHECK(!fs::exists(folder.path / "v" / "plan.json"));
+}
