@@ -110,7 +110,7 @@ LabResult run(const config::Table& config, RunContext& ctx) {
                "set datafile separator ','\nset key top right\nset xlabel 'time [s]'\nset ylabel 'rms speed [m/s]'\n"
                "set logscale y\nset y2label 'cylinder lift [mm]'\nset y2tics\nset ytics nomirror\n"
                "set title 'Repose test: stalks'' rms speed and the cylinder lift'\n"
-               "plot 'series.csv' using 1:5 skip 1 with lines lw 2 title 'rms speed sqrt(2 KE / M)', "
+               "plot 'series" + suffix + ".csv' using 1:5 skip 1 with lines lw 2 title 'rms speed sqrt(2 KE / M)', "
                "'' using 1:($6*1000) skip 1 axes x1y2 with lines lw 2 dt 2 title 'lift'");
 
     std::ostringstream pile_csv;

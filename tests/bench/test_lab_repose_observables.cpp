@@ -234,3 +234,14 @@ TEST_CASE("The repose gap keys at their defaults leave a pile's result.json as i
     CHECK(o.value.has_value());
   }
 }
+
+TEST_CASE("A repose run of several piles plots the first pile's speed series from its own CSV", "[physics]") {
+  calbench::test::TemporaryFolder folder;
+  const json r = run_cheap({"repeats=2"}, "two", folder);
+  REQUIRE(r["details"]["repeats"].size() == 2);
+  for (const char* f : {"series_r1.csv", "series_r2.csv", "series.png"}) {
+    INFO(f);
+    REQUIRE(std::filesystem::exists(folder.path / "two" / f));
+    CHECK(std::filesystem::file_size(folder.path / "two" / f) > 1000);
+  }
+}
