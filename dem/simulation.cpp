@@ -157,41 +157,49 @@ void Simulation::fix_clump(std::size_t c) {
   forces_valid_ = false;
 }
 
-void Simulation::step() {
-  if (!forces_valid_) compute_forces();
+void Simulation::advance(bool fuse_next) {
+  if (!forces_valid_) {
+    compute_forces();
+    drifted_ = false;
+  }
   const double dt = time_step_, half_dt = 0.5 * dt;
   auto& s = spheres_;
   auto& c = clumps_;
   const std::size_t n = s.size();
   const bool list_valid = neighbours_.valid(n);
   bool moved = !list_valid;
-  // First half kick and drift in one pass (free spheres, then clumps with their constituents), which
-  // also asks whether any sphere left its Verlet skin.
+  if (drifted_) {
+    moved = moved || drift_moved_;
+  } else {
+    // First half kick and drift in one pass (free spheres, then clumps with their constituents),
+    // which also asks whether any sphere left its Verlet skin.
 #pragma omp parallel num_threads(team_size_for(n)) reduction(|| : moved)
-  {
+    {
 #pragma omp for schedule(static) nowait
-    for (std::size_t i = 0; i < n; ++i) {
-      if (s.body[i] >= 0 || s.fixed[i]) continue;
-      s.velocity[i] += half_dt * ((1.0 / s.mass[i]) * s.force[i] + gravity_);
-      s.angular_velocity[i] += (half_dt / s.inertia[i]) * s.torque[i];
-      s.position[i] += dt * s.velocity[i];
-      moved = moved || (list_valid && neighbours_.moved_too_far(i, s.position[i]));
-    }
+      for (std::size_t i = 0; i < n; ++i) {
+        if (s.body[i] >= 0 || s.fixed[i]) continue;
+        s.velocity[i] += half_dt * ((1.0 / s.mass[i]) * s.force[i] + gravity_);
+        s.angular_velocity[i] += (half_dt / s.inertia[i]) * s.torque[i];
+        s.position[i] += dt * s.velocity[i];
+        moved = moved || (list_valid && neighbours_.moved_too_far(i, s.position[i]));
+      }
 #pragma omp for schedule(static) nowait
-    for (std::size_t k = 0; k < c.size(); ++k) {
-      if (c.fixed[k]) continue;
-      c.velocity[k] += half_dt * (c.force[k] / c.mass[k] + gravity_);
-      c.body_angular_momentum[k] += half_dt * (c.orientation[k].conjugate() * c.torque[k]);
-      drift_clump(k, dt);
-      update_members_of(k);
-      for (std::uint32_t m = c.first_sphere[k]; m < c.first_sphere[k] + c.sphere_count[k]; ++m)
-        moved = moved || (list_valid && neighbours_.moved_too_far(m, s.position[m]));
+      for (std::size_t k = 0; k < c.size(); ++k) {
+        if (c.fixed[k]) continue;
+        c.velocity[k] += half_dt * (c.force[k] / c.mass[k] + gravity_);
+        c.body_angular_momentum[k] += half_dt * (c.orientation[k].conjugate() * c.torque[k]);
+        drift_clump(k, dt);
+        update_members_of(k);
+        for (std::uint32_t m = c.first_sphere[k]; m < c.first_sphere[k] + c.sphere_count[k]; ++m)
+          moved = moved || (list_valid && neighbours_.moved_too_far(m, s.position[m]));
+      }
     }
   }
+  drifted_ = false;
   for (auto& w : walls_) w.advance(time_, dt);
   time_ += dt;
   ++step_count_;
-  evaluate(moved, half_dt);
+  evaluate(moved, half_dt, fuse_next);
 }
 
 void Simulation::drift_clump(std::size_t k, double dt) {
@@ -229,7 +237,7 @@ void Simulation::compute_forces() {
   evaluate(!neighbours_.valid(spheres_.size()) || neighbours_.needs_rebuild(spheres_.position, threads_), 0.0);
 }
 
-void Simulation::evaluate(bool moved, double half_dt) {
+void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
   auto& s = spheres_;
   const std::size_t n = s.size();
   const std::size_t wall_count = walls_.size();
@@ -256,8 +264,9 @@ void Simulation::evaluate(bool moved, double half_dt) {
   auto& clumps = clumps_;
   const bool has_bonds = !bonds_.empty();
   std::size_t broken_bonds = 0;
+  bool next_moved = false;
 
-#pragma omp parallel num_threads(team)
+#pragma omp parallel num_threads(team) reduction(|| : next_moved)
   {
 #pragma omp single nowait
     team_size = static_cast<std::size_t>(omp_get_num_threads());
@@ -396,8 +405,18 @@ void Simulation::evaluate(bool moved, double half_dt) {
       s.force[i] = f;
       s.torque[i] = tq;
       if (kick && s.body[i] < 0 && !fixed_i) {
-        s.velocity[i] += half_dt * ((1.0 / s.mass[i]) * f + gravity_);
-        s.angular_velocity[i] += (half_dt / s.inertia[i]) * tq;
+        // In locals: the compiler cannot tell the velocity stores from the mass array.
+        const Vec3 dv = half_dt * ((1.0 / s.mass[i]) * f + gravity_), dw = (half_dt / s.inertia[i]) * tq;
+        Vec3 v = s.velocity[i] + dv, w = s.angular_velocity[i] + dw;
+        if (drift_next) {  // advance()'s first pass, for the next step
+          v += dv;
+          w += dw;
+          const Vec3 x = s.position[i] + dt * v;
+          s.position[i] = x;
+          next_moved = next_moved || neighbours_.moved_too_far(i, x);
+        }
+        s.velocity[i] = v;
+        s.angular_velocity[i] = w;
       }
     }
 
@@ -418,7 +437,16 @@ void Simulation::evaluate(bool moved, double half_dt) {
       if (kick && !clumps.fixed[c]) {
         clumps.velocity[c] += half_dt * (f / clumps.mass[c] + gravity_);
         clumps.body_angular_momentum[c] += half_dt * (clumps.orientation[c].conjugate() * tq);
-        update_members_of(c);
+        if (drift_next) {  // advance()'s first pass; the members' velocities at the step are never read
+          clumps.velocity[c] += half_dt * (f / clumps.mass[c] + gravity_);
+          clumps.body_angular_momentum[c] += half_dt * (clumps.orientation[c].conjugate() * tq);
+          drift_clump(c, dt);
+          update_members_of(c);
+          for (std::uint32_t m = clumps.first_sphere[c]; m < clumps.first_sphere[c] + clumps.sphere_count[c]; ++m)
+            next_moved = next_moved || neighbours_.moved_too_far(m, s.position[m]);
+        } else {
+          update_members_of(c);
+        }
       }
     }
     }
@@ -438,6 +466,8 @@ void Simulation::evaluate(bool moved, double half_dt) {
   // A bond that breaks leaves its pair to the contact law from the next step on.
   if (broken_bonds > 0) neighbours_.invalidate();
   forces_valid_ = true;
+  drifted_ = drift_next && kick;
+  drift_moved_ = next_moved;
 }
 
 void Simulation::sort_spatially() {

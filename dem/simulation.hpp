@@ -89,8 +89,14 @@ class Simulation {
   double rayleigh_time() const;
   /// One velocity-Verlet step: half kick, drift (and rotate clumps), move walls, rebuild the
   /// neighbour list if needed, forces, half kick.
-  void step();
-  void run(std::size_t steps) { for (std::size_t s = 0; s < steps; ++s) step(); }
+  void step() { advance(false); }
+  /// `steps` steps. Each step's second half kick shares its pass over the spheres with the next
+  /// step's first half kick and drift (the same operations in the same order, so the numbers are
+  /// those of `steps` calls of step(), bit for bit): one sweep of the arrays and one thread team
+  /// fewer per step.
+  void run(std::size_t steps) {
+    for (std::size_t s = 0; s < steps; ++s) advance(s + 1 < steps);
+  }
   /// Computes forces for the current state without moving anything (called by the first step).
   void compute_forces();
 
@@ -130,9 +136,13 @@ class Simulation {
   void load_state(const std::vector<std::uint8_t>& bytes);
 
  private:
+  /// One step; with `fuse_next` the next step's first half kick and drift are done in this step's
+  /// last pass (see run()).
+  void advance(bool fuse_next);
   /// Forces for the current state, rebuilding the lists first if `moved`; with half_dt > 0 also
-  /// the second half kick of a step, fused into the same pass.
-  void evaluate(bool moved, double half_dt);
+  /// the second half kick of a step, fused into the same pass, and with `drift_next` the next
+  /// step's first half kick and drift after it (drifted_, drift_moved_ tell the next step).
+  void evaluate(bool moved, double half_dt, bool drift_next = false);
   void drift_clump(std::size_t c, double dt);
   void update_members_of(std::size_t c);
   void update_clump_members();
@@ -170,6 +180,8 @@ class Simulation {
   double time_ = 0.0;
   std::uint64_t step_count_ = 0;
   bool forces_valid_ = false;
+  bool drifted_ = false;      // the last evaluation already did this step's first half kick and drift
+  bool drift_moved_ = false;  // ... and some sphere then left its skin
   bool spatial_sorting_ = false;
   std::uint64_t builds_since_sort_ = 0;
 
