@@ -256,6 +256,7 @@ void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
   const auto& offsets = neighbours_.offsets();
   const auto& list = neighbours_.neighbours();
   auto& history = neighbours_.history();
+  auto& pair_touching = neighbours_.touching();
   const double dt = time_step_;
   const double t_now = time_;
   const bool kick = half_dt > 0.0;
@@ -283,39 +284,58 @@ void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
     // Halves, not interleaved chunks: chunks of 64 (meant to share a settling column's dense bed
     // and sparse rain between the threads) measured 2x slower in 2-thread settling (compare.sh,
     // N = 5000: 21 against 40 million particle-steps/s).
+    // Arrays and the law in locals: a store to a byte (pair_touching) may alias anything, so
+    // without them every vector's data pointer is reloaded after it (callgrind: +5 % a step).
+    const Vec3* const position = s.position.data();
+    const Vec3* const velocity = s.velocity.data();
+    const Vec3* const angular_velocity = s.angular_velocity.data();
+    const double* const radius = s.radius.data();
+    const double* const mass = s.mass.data();
+    const char* const is_fixed = s.fixed.data();
+    const int* const material_index = s.material.data();
+    const std::uint32_t* const row_offsets = offsets.data();
+    const std::uint32_t* const partners = list.data();
+    contact::ContactHistory* const pair_history = history.data();
+    std::uint8_t* const touched = pair_touching.data();
+    const contact::ContactLaw law = law_;
+    std::size_t contacts = 0;
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       // Everything of sphere i is loaded once and its force summed locally: the compiler cannot
       // prove that writes to force[j] leave sphere i's fields alone.
-      const Vec3 xi = s.position[i], vi = s.velocity[i], wi = s.angular_velocity[i];
-      const double ri = s.radius[i], mi = s.mass[i];
-      const bool fixed_i = s.fixed[i];
-      const material::MixedPair* pair_row = &table_.pair(s.material[i], 0);
+      const Vec3 xi = position[i], vi = velocity[i], wi = angular_velocity[i];
+      const double ri = radius[i], mi = mass[i];
+      const bool fixed_i = is_fixed[i];
+      const material::MixedPair* pair_row = &table_.pair(material_index[i], 0);
       Vec3 force_i = Vec3::Zero(), torque_i = Vec3::Zero();
-      for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k) {
-        const std::uint32_t j = list[k];
-        const Vec3 d = xi - s.position[j];
-        const double rj = s.radius[j];
+      for (std::uint32_t k = row_offsets[i], row_end = row_offsets[i + 1]; k < row_end; ++k) {
+        const std::uint32_t j = partners[k];
+        const Vec3 d = xi - position[j];
+        const double rj = radius[j];
         const double reach = ri + rj;
         const double distance_sq = d.squaredNorm();
-        contact::ContactHistory& h = history[k];
         if (distance_sq >= reach * reach) {
-          h.clear();
+          if (touched[k]) {
+            pair_history[k].clear();
+            touched[k] = 0;
+          }
           continue;
         }
+        touched[k] = 1;
+        contact::ContactHistory& h = pair_history[k];
         const double distance = std::sqrt(distance_sq);
         const Vec3 normal = d * (1.0 / distance);
         const double overlap = reach - distance;
         const double arm_i = ri - 0.5 * overlap, arm_j = rj - 0.5 * overlap;
-        const Vec3 wj = s.angular_velocity[j];
-        const Vec3 relative_velocity = vi - s.velocity[j] - (arm_i * wi + arm_j * wj).cross(normal);
-        const double mj = s.mass[j];
+        const Vec3 wj = angular_velocity[j];
+        const Vec3 relative_velocity = vi - velocity[j] - (arm_i * wi + arm_j * wj).cross(normal);
+        const double mj = mass[j];
         // A fixed body is immovable, as a wall: the pair's effective mass is the other's.
-        const double effective_mass = fixed_i ? mj : s.fixed[j] ? mi : mi * mj / (mi + mj);
+        const double effective_mass = fixed_i ? mj : is_fixed[j] ? mi : mi * mj / (mi + mj);
         double rolling_inertia = 0.0;
         if (needs_rolling_inertia) {
           const double rolling_i = rolling_inertia_of(mi, ri), rolling_j = rolling_inertia_of(mj, rj);
-          rolling_inertia = fixed_i ? rolling_j : s.fixed[j] ? rolling_i : rolling_i * rolling_j / (rolling_i + rolling_j);
+          rolling_inertia = fixed_i ? rolling_j : is_fixed[j] ? rolling_i : rolling_i * rolling_j / (rolling_i + rolling_j);
         }
         const double effective_radius = ri * rj / reach;
         const contact::ContactInput in{overlap,
@@ -329,19 +349,20 @@ void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
                                        rj,
                                        rolling_inertia,
                                        dt,
-                                       pair_row + s.material[j]};
-        const contact::ContactOutput out = law_.evaluate(in, h);
+                                       pair_row + material_index[j]};
+        const contact::ContactOutput out = law.evaluate(in, h);
         const Vec3 f = out.normal_force * normal + out.tangential_force;
         const Vec3 normal_cross_tangential = normal.cross(out.tangential_force);
         force_i += f;
         force[j] -= f;
         torque_i += out.rolling_torque_i - arm_i * normal_cross_tangential;
         torque[j] += out.rolling_torque_j - arm_j * normal_cross_tangential;
-        ++buffer.contacts;
+        ++contacts;
       }
       force[i] += force_i;
       torque[i] += torque_i;
     }
+    buffer.contacts = contacts;
 
     // Bonds (serial: a stalk has a few thousand) into thread 0's buffer, after every pair force and
     // before the sums and the kick; `single` ends with a barrier.

@@ -118,6 +118,13 @@ void VerletList::build(const std::vector<Vec3>& position, const std::vector<doub
   offsets_ = std::move(offsets);
   neighbours_ = std::move(neighbours);
   history_ = std::move(history);
+  touching_from_history();
+}
+
+void VerletList::touching_from_history() {
+  touching_.resize(history_.size());
+  for (std::size_t k = 0; k < history_.size(); ++k)
+    touching_[k] = !history_[k].tangential_displacement.isZero(0.0) || !history_[k].rolling_spring_torque.isZero(0.0);
 }
 
 bool VerletList::needs_rebuild(const std::vector<Vec3>& position, int threads) const {
@@ -151,6 +158,7 @@ void VerletList::permute(const std::vector<std::uint32_t>& old_to_new) {
     neighbours_[k] = entries[k].j;
     history_[k] = entries[k].history;
   }
+  touching_from_history();
   offsets_ = std::move(offsets);
   if (!reference_.empty()) {
     std::vector<Vec3> reference(n);
@@ -181,6 +189,7 @@ void VerletList::remap(const std::vector<long>& old_to_new) {
   offsets_ = std::move(offsets);
   neighbours_ = std::move(neighbours);
   history_ = std::move(history);
+  touching_from_history();
   if (!reference_.empty()) reference_ = std::move(reference);
 }
 

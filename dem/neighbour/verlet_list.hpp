@@ -45,6 +45,10 @@ class VerletList {
   const std::vector<std::uint32_t>& offsets() const { return offsets_; }
   const std::vector<std::uint32_t>& neighbours() const { return neighbours_; }
   std::vector<contact::ContactHistory>& history() { return history_; }
+  /// Per listed pair: 1 while its history may be non-zero (the pair touched since it was last
+  /// cleared). A pair apart with 0 needs no look at its 48-byte history, which most listed pairs
+  /// are; the contact loop keeps it up to date.
+  std::vector<std::uint8_t>& touching() { return touching_; }
   const std::vector<contact::ContactHistory>& history() const { return history_; }
   std::size_t builds() const { return builds_; }
   void invalidate() { reference_.clear(); }
@@ -61,15 +65,18 @@ class VerletList {
     offsets_ = in.get_vector<std::uint32_t>();
     neighbours_ = in.get_vector<std::uint32_t>();
     history_ = in.get_vector<contact::ContactHistory>();
+    touching_from_history();
     reference_ = in.get_vector<Vec3>();
     skin_ = in.get<double>();
     builds_ = in.get<std::size_t>();
   }
 
  private:
+  void touching_from_history();
   std::vector<std::uint32_t> offsets_{0};   // row i is neighbours_[offsets_[i] .. offsets_[i+1])
   std::vector<std::uint32_t> neighbours_;   // j > i, ascending within a row
   std::vector<contact::ContactHistory> history_;
+  std::vector<std::uint8_t> touching_;      // see touching(); not saved: a non-zero history implies it
   std::vector<Vec3> reference_;             // positions at the last build
   double skin_ = 0.0;
   std::size_t builds_ = 0;
