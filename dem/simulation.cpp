@@ -272,8 +272,13 @@ void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
 #pragma omp single nowait
     team_size = static_cast<std::size_t>(omp_get_num_threads());
     ThreadBuffer& buffer = buffers_[omp_get_thread_num()];
-    buffer.force.assign(n, Vec3::Zero());
-    buffer.torque.assign(n, Vec3::Zero());
+    // The sums below leave every buffer at zero for the next evaluation; fill only when that
+    // did not happen (first use, a new sphere count, an evaluation cut short by an exception).
+    if (!buffer.zeroed || buffer.force.size() != n) {
+      buffer.force.assign(n, Vec3::Zero());
+      buffer.torque.assign(n, Vec3::Zero());
+    }
+    buffer.zeroed = false;
     buffer.wall_force.assign(wall_count, Vec3::Zero());
     buffer.wall_torque.assign(wall_count, Vec3::Zero());
     buffer.contacts = 0;
@@ -379,6 +384,7 @@ void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
       for (std::size_t b = 0; b < team_size; ++b) {
         f += buffers_[b].force[i];
         tq += buffers_[b].torque[i];
+        buffers_[b].force[i] = buffers_[b].torque[i] = Vec3::Zero();
       }
       const double ri = s.radius[i];
       const bool fixed_i = s.fixed[i];
@@ -473,6 +479,7 @@ void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
     }
   }
 
+  for (std::size_t t = 0; t < team_size; ++t) buffers_[t].zeroed = true;
   pair_contacts_ = wall_contacts_ = 0;
   for (std::size_t w = 0; w < wall_count; ++w) wall_force_[w] = wall_torque_[w] = Vec3::Zero();
   for (std::size_t t = 0; t < team_size; ++t) {

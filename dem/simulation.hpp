@@ -187,6 +187,7 @@ class Simulation {
 
   struct ThreadBuffer {
     std::vector<Vec3> force, torque;
+    bool zeroed = false;  ///< force and torque are all zero (the last evaluation's sums cleared them)
     std::vector<Vec3> wall_force, wall_torque;
     std::size_t contacts = 0, wall_contacts = 0;
   };
