@@ -286,9 +286,11 @@ void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
     Vec3* force = buffer.force.data();
     Vec3* torque = buffer.torque.data();
 
-    // Halves, not interleaved chunks: chunks of 64 (meant to share a settling column's dense bed
-    // and sparse rain between the threads) measured 2x slower in 2-thread settling (compare.sh,
-    // N = 5000: 21 against 40 million particle-steps/s).
+    // Contiguous rows of equal estimated work (VerletList::rows_for), not halves by count: a dense
+    // bed under sparse rain then no longer falls to one thread. Not interleaved chunks either:
+    // chunks of 64 measured 2x slower in 2-thread settling (compare.sh, N = 5000: 21 against 40
+    // million particle-steps/s). The split is fixed by the list, so runs repeat bit for bit.
+    const auto [first_row, last_row] = neighbours_.rows_for(omp_get_thread_num(), omp_get_num_threads());
     // Arrays and the law in locals: a store to a byte (pair_touching) may alias anything, so
     // without them every vector's data pointer is reloaded after it (callgrind: +5 % a step).
     const Vec3* const position = s.position.data();
@@ -304,8 +306,7 @@ void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
     std::uint8_t* const touched = pair_touching.data();
     const contact::ContactLaw law = law_;
     std::size_t contacts = 0;
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = first_row; i < last_row; ++i) {
       // Everything of sphere i is loaded once and its force summed locally: the compiler cannot
       // prove that writes to force[j] leave sphere i's fields alone.
       const Vec3 xi = position[i], vi = velocity[i], wi = angular_velocity[i];
@@ -368,6 +369,7 @@ void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
       torque[i] += torque_i;
     }
     buffer.contacts = contacts;
+#pragma omp barrier
 
     // Bonds (serial: a stalk has a few thousand) into thread 0's buffer, after every pair force and
     // before the sums and the kick; `single` ends with a barrier.
@@ -764,6 +766,7 @@ void Simulation::load_state(const std::vector<std::uint8_t>& bytes) {
   wall_contacts_ = in.get<std::size_t>();
   bonds_.load(in);
   neighbours_.load(in);
+  neighbours_.weigh_rows(s.radius);
   wall_candidate_offsets_ = in.get_vector<std::uint32_t>();
   wall_candidates_ = in.get_vector<WallCandidate>();
   wall_translation_at_build_ = in.get_vector<Vec3>();

@@ -119,6 +119,36 @@ void VerletList::build(const std::vector<Vec3>& position, const std::vector<doub
   neighbours_ = std::move(neighbours);
   history_ = std::move(history);
   touching_from_history();
+  weigh_rows(radius);
+}
+
+void VerletList::weigh_rows(const std::vector<double>& radius) {
+  const std::size_t n = offsets_.size() - 1;
+  work_prefix_.assign(1, 0);
+  if (reference_.size() != n || radius.size() != n) return;
+  work_prefix_.resize(n + 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t work = 1;
+    for (std::uint32_t k = offsets_[i]; k < offsets_[i + 1]; ++k) {
+      const std::uint32_t j = neighbours_[k];
+      const double reach = radius[i] + radius[j];
+      work += (reference_[i] - reference_[j]).squaredNorm() < reach * reach ? 13 : 1;
+    }
+    work_prefix_[i + 1] = work_prefix_[i] + work;
+  }
+}
+
+std::pair<std::size_t, std::size_t> VerletList::rows_for(int part, int parts) const {
+  const std::size_t n = offsets_.size() - 1;
+  auto bound = [&](int p) -> std::size_t {
+    if (p <= 0) return 0;
+    if (p >= parts) return n;
+    if (work_prefix_.size() != n + 1) return n * static_cast<std::size_t>(p) / static_cast<std::size_t>(parts);
+    const std::uint64_t target = work_prefix_[n] * static_cast<std::uint64_t>(p) / static_cast<std::uint64_t>(parts);
+    return static_cast<std::size_t>(std::lower_bound(work_prefix_.begin(), work_prefix_.end(), target) -
+                                    work_prefix_.begin());
+  };
+  return {std::min(bound(part), n), std::min(bound(part + 1), n)};
 }
 
 void VerletList::touching_from_history() {

@@ -3,6 +3,7 @@
 // the per-contact history carried over when the list is rebuilt. Rebuilt when some sphere has
 // moved more than half the skin since the last build, so no pair can come into contact unseen.
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "dem/bytes.hpp"
@@ -42,6 +43,15 @@ class VerletList {
   /// Remaps indices after spheres were removed (old-to-new, -1 removed); keeps the histories.
   void remap(const std::vector<long>& old_to_new);
 
+  /// Rows [first, last) of part `part` of `parts` for a parallel pass over the list: contiguous
+  /// (neighbours stay near in memory) and of equal estimated work, counted at the build as
+  /// 1 per sphere, 1 per listed pair and 12 per pair then in contact (a touching pair costs ~12x a
+  /// listed one, callgrind). A bed under sparse rain split into halves by index gave one thread
+  /// the bed. Depends only on the list and its build positions, so a restart splits the same way.
+  std::pair<std::size_t, std::size_t> rows_for(int part, int parts) const;
+  /// Recounts the work per row from the build positions (after load(), which has no radii).
+  void weigh_rows(const std::vector<double>& radius);
+
   const std::vector<std::uint32_t>& offsets() const { return offsets_; }
   const std::vector<std::uint32_t>& neighbours() const { return neighbours_; }
   std::vector<contact::ContactHistory>& history() { return history_; }
@@ -78,6 +88,7 @@ class VerletList {
   std::vector<contact::ContactHistory> history_;
   std::vector<std::uint8_t> touching_;      // see touching(); not saved: a non-zero history implies it
   std::vector<Vec3> reference_;             // positions at the last build
+  std::vector<std::uint64_t> work_prefix_{0};  // see rows_for(): work of rows [0, i)
   double skin_ = 0.0;
   std::size_t builds_ = 0;
 };
