@@ -157,41 +157,49 @@ void Simulation::fix_clump(std::size_t c) {
   forces_valid_ = false;
 }
 
-void Simulation::step() {
-  if (!forces_valid_) compute_forces();
+void Simulation::advance(bool fuse_next) {
+  if (!forces_valid_) {
+    compute_forces();
+    drifted_ = false;
+  }
   const double dt = time_step_, half_dt = 0.5 * dt;
   auto& s = spheres_;
   auto& c = clumps_;
   const std::size_t n = s.size();
   const bool list_valid = neighbours_.valid(n);
   bool moved = !list_valid;
-  // First half kick and drift in one pass (free spheres, then clumps with their constituents), which
-  // also asks whether any sphere left its Verlet skin.
+  if (drifted_) {
+    moved = moved || drift_moved_;
+  } else {
+    // First half kick and drift in one pass (free spheres, then clumps with their constituents),
+    // which also asks whether any sphere left its Verlet skin.
 #pragma omp parallel num_threads(team_size_for(n)) reduction(|| : moved)
-  {
+    {
 #pragma omp for schedule(static) nowait
-    for (std::size_t i = 0; i < n; ++i) {
-      if (s.body[i] >= 0 || s.fixed[i]) continue;
-      s.velocity[i] += half_dt * ((1.0 / s.mass[i]) * s.force[i] + gravity_);
-      s.angular_velocity[i] += (half_dt / s.inertia[i]) * s.torque[i];
-      s.position[i] += dt * s.velocity[i];
-      moved = moved || (list_valid && neighbours_.moved_too_far(i, s.position[i]));
-    }
+      for (std::size_t i = 0; i < n; ++i) {
+        if (s.body[i] >= 0 || s.fixed[i]) continue;
+        s.velocity[i] += half_dt * ((1.0 / s.mass[i]) * s.force[i] + gravity_);
+        s.angular_velocity[i] += (half_dt / s.inertia[i]) * s.torque[i];
+        s.position[i] += dt * s.velocity[i];
+        moved = moved || (list_valid && neighbours_.moved_too_far(i, s.position[i]));
+      }
 #pragma omp for schedule(static) nowait
-    for (std::size_t k = 0; k < c.size(); ++k) {
-      if (c.fixed[k]) continue;
-      c.velocity[k] += half_dt * (c.force[k] / c.mass[k] + gravity_);
-      c.body_angular_momentum[k] += half_dt * (c.orientation[k].conjugate() * c.torque[k]);
-      drift_clump(k, dt);
-      update_members_of(k);
-      for (std::uint32_t m = c.first_sphere[k]; m < c.first_sphere[k] + c.sphere_count[k]; ++m)
-        moved = moved || (list_valid && neighbours_.moved_too_far(m, s.position[m]));
+      for (std::size_t k = 0; k < c.size(); ++k) {
+        if (c.fixed[k]) continue;
+        c.velocity[k] += half_dt * (c.force[k] / c.mass[k] + gravity_);
+        c.body_angular_momentum[k] += half_dt * (c.orientation[k].conjugate() * c.torque[k]);
+        drift_clump(k, dt);
+        update_members_of(k);
+        for (std::uint32_t m = c.first_sphere[k]; m < c.first_sphere[k] + c.sphere_count[k]; ++m)
+          moved = moved || (list_valid && neighbours_.moved_too_far(m, s.position[m]));
+      }
     }
   }
+  drifted_ = false;
   for (auto& w : walls_) w.advance(time_, dt);
   time_ += dt;
   ++step_count_;
-  evaluate(moved, half_dt);
+  evaluate(moved, half_dt, fuse_next);
 }
 
 void Simulation::drift_clump(std::size_t k, double dt) {
@@ -229,7 +237,7 @@ void Simulation::compute_forces() {
   evaluate(!neighbours_.valid(spheres_.size()) || neighbours_.needs_rebuild(spheres_.position, threads_), 0.0);
 }
 
-void Simulation::evaluate(bool moved, double half_dt) {
+void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
   auto& s = spheres_;
   const std::size_t n = s.size();
   const std::size_t wall_count = walls_.size();
@@ -248,6 +256,7 @@ void Simulation::evaluate(bool moved, double half_dt) {
   const auto& offsets = neighbours_.offsets();
   const auto& list = neighbours_.neighbours();
   auto& history = neighbours_.history();
+  auto& pair_touching = neighbours_.touching();
   const double dt = time_step_;
   const double t_now = time_;
   const bool kick = half_dt > 0.0;
@@ -256,14 +265,20 @@ void Simulation::evaluate(bool moved, double half_dt) {
   auto& clumps = clumps_;
   const bool has_bonds = !bonds_.empty();
   std::size_t broken_bonds = 0;
+  bool next_moved = false;
 
-#pragma omp parallel num_threads(team)
+#pragma omp parallel num_threads(team) reduction(|| : next_moved)
   {
 #pragma omp single nowait
     team_size = static_cast<std::size_t>(omp_get_num_threads());
     ThreadBuffer& buffer = buffers_[omp_get_thread_num()];
-    buffer.force.assign(n, Vec3::Zero());
-    buffer.torque.assign(n, Vec3::Zero());
+    // The sums below leave every buffer at zero for the next evaluation; fill only when that
+    // did not happen (first use, a new sphere count, an evaluation cut short by an exception).
+    if (!buffer.zeroed || buffer.force.size() != n) {
+      buffer.force.assign(n, Vec3::Zero());
+      buffer.torque.assign(n, Vec3::Zero());
+    }
+    buffer.zeroed = false;
     buffer.wall_force.assign(wall_count, Vec3::Zero());
     buffer.wall_torque.assign(wall_count, Vec3::Zero());
     buffer.contacts = 0;
@@ -271,42 +286,62 @@ void Simulation::evaluate(bool moved, double half_dt) {
     Vec3* force = buffer.force.data();
     Vec3* torque = buffer.torque.data();
 
-    // Halves, not interleaved chunks: chunks of 64 (meant to share a settling column's dense bed
-    // and sparse rain between the threads) measured 2x slower in 2-thread settling (compare.sh,
-    // N = 5000: 21 against 40 million particle-steps/s).
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
+    // Contiguous rows of equal estimated work (VerletList::rows_for), not halves by count: a dense
+    // bed under sparse rain then no longer falls to one thread. Not interleaved chunks either:
+    // chunks of 64 measured 2x slower in 2-thread settling (compare.sh, N = 5000: 21 against 40
+    // million particle-steps/s). The split is fixed by the list, so runs repeat bit for bit.
+    const auto [first_row, last_row] = neighbours_.rows_for(omp_get_thread_num(), omp_get_num_threads());
+    // Arrays and the law in locals: a store to a byte (pair_touching) may alias anything, so
+    // without them every vector's data pointer is reloaded after it (callgrind: +5 % a step).
+    const Vec3* const position = s.position.data();
+    const Vec3* const velocity = s.velocity.data();
+    const Vec3* const angular_velocity = s.angular_velocity.data();
+    const double* const radius = s.radius.data();
+    const double* const mass = s.mass.data();
+    const char* const is_fixed = s.fixed.data();
+    const int* const material_index = s.material.data();
+    const std::uint32_t* const row_offsets = offsets.data();
+    const std::uint32_t* const partners = list.data();
+    contact::ContactHistory* const pair_history = history.data();
+    std::uint8_t* const touched = pair_touching.data();
+    const contact::ContactLaw law = law_;
+    std::size_t contacts = 0;
+    for (std::size_t i = first_row; i < last_row; ++i) {
       // Everything of sphere i is loaded once and its force summed locally: the compiler cannot
       // prove that writes to force[j] leave sphere i's fields alone.
-      const Vec3 xi = s.position[i], vi = s.velocity[i], wi = s.angular_velocity[i];
-      const double ri = s.radius[i], mi = s.mass[i];
-      const bool fixed_i = s.fixed[i];
-      const material::MixedPair* pair_row = &table_.pair(s.material[i], 0);
+      const Vec3 xi = position[i], vi = velocity[i], wi = angular_velocity[i];
+      const double ri = radius[i], mi = mass[i];
+      const bool fixed_i = is_fixed[i];
+      const material::MixedPair* pair_row = &table_.pair(material_index[i], 0);
       Vec3 force_i = Vec3::Zero(), torque_i = Vec3::Zero();
-      for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k) {
-        const std::uint32_t j = list[k];
-        const Vec3 d = xi - s.position[j];
-        const double rj = s.radius[j];
+      for (std::uint32_t k = row_offsets[i], row_end = row_offsets[i + 1]; k < row_end; ++k) {
+        const std::uint32_t j = partners[k];
+        const Vec3 d = xi - position[j];
+        const double rj = radius[j];
         const double reach = ri + rj;
         const double distance_sq = d.squaredNorm();
-        contact::ContactHistory& h = history[k];
         if (distance_sq >= reach * reach) {
-          h.clear();
+          if (touched[k]) {
+            pair_history[k].clear();
+            touched[k] = 0;
+          }
           continue;
         }
+        touched[k] = 1;
+        contact::ContactHistory& h = pair_history[k];
         const double distance = std::sqrt(distance_sq);
         const Vec3 normal = d * (1.0 / distance);
         const double overlap = reach - distance;
         const double arm_i = ri - 0.5 * overlap, arm_j = rj - 0.5 * overlap;
-        const Vec3 wj = s.angular_velocity[j];
-        const Vec3 relative_velocity = vi - s.velocity[j] - (arm_i * wi + arm_j * wj).cross(normal);
-        const double mj = s.mass[j];
+        const Vec3 wj = angular_velocity[j];
+        const Vec3 relative_velocity = vi - velocity[j] - (arm_i * wi + arm_j * wj).cross(normal);
+        const double mj = mass[j];
         // A fixed body is immovable, as a wall: the pair's effective mass is the other's.
-        const double effective_mass = fixed_i ? mj : s.fixed[j] ? mi : mi * mj / (mi + mj);
+        const double effective_mass = fixed_i ? mj : is_fixed[j] ? mi : mi * mj / (mi + mj);
         double rolling_inertia = 0.0;
         if (needs_rolling_inertia) {
           const double rolling_i = rolling_inertia_of(mi, ri), rolling_j = rolling_inertia_of(mj, rj);
-          rolling_inertia = fixed_i ? rolling_j : s.fixed[j] ? rolling_i : rolling_i * rolling_j / (rolling_i + rolling_j);
+          rolling_inertia = fixed_i ? rolling_j : is_fixed[j] ? rolling_i : rolling_i * rolling_j / (rolling_i + rolling_j);
         }
         const double effective_radius = ri * rj / reach;
         const contact::ContactInput in{overlap,
@@ -320,19 +355,21 @@ void Simulation::evaluate(bool moved, double half_dt) {
                                        rj,
                                        rolling_inertia,
                                        dt,
-                                       pair_row + s.material[j]};
-        const contact::ContactOutput out = law_.evaluate(in, h);
+                                       pair_row + material_index[j]};
+        const contact::ContactOutput out = law.evaluate(in, h);
         const Vec3 f = out.normal_force * normal + out.tangential_force;
         const Vec3 normal_cross_tangential = normal.cross(out.tangential_force);
         force_i += f;
         force[j] -= f;
         torque_i += out.rolling_torque_i - arm_i * normal_cross_tangential;
         torque[j] += out.rolling_torque_j - arm_j * normal_cross_tangential;
-        ++buffer.contacts;
+        ++contacts;
       }
       force[i] += force_i;
       torque[i] += torque_i;
     }
+    buffer.contacts = contacts;
+#pragma omp barrier
 
     // Bonds (serial: a stalk has a few thousand) into thread 0's buffer, after every pair force and
     // before the sums and the kick; `single` ends with a barrier.
@@ -349,6 +386,7 @@ void Simulation::evaluate(bool moved, double half_dt) {
       for (std::size_t b = 0; b < team_size; ++b) {
         f += buffers_[b].force[i];
         tq += buffers_[b].torque[i];
+        buffers_[b].force[i] = buffers_[b].torque[i] = Vec3::Zero();
       }
       const double ri = s.radius[i];
       const bool fixed_i = s.fixed[i];
@@ -396,8 +434,18 @@ void Simulation::evaluate(bool moved, double half_dt) {
       s.force[i] = f;
       s.torque[i] = tq;
       if (kick && s.body[i] < 0 && !fixed_i) {
-        s.velocity[i] += half_dt * ((1.0 / s.mass[i]) * f + gravity_);
-        s.angular_velocity[i] += (half_dt / s.inertia[i]) * tq;
+        // In locals: the compiler cannot tell the velocity stores from the mass array.
+        const Vec3 dv = half_dt * ((1.0 / s.mass[i]) * f + gravity_), dw = (half_dt / s.inertia[i]) * tq;
+        Vec3 v = s.velocity[i] + dv, w = s.angular_velocity[i] + dw;
+        if (drift_next) {  // advance()'s first pass, for the next step
+          v += dv;
+          w += dw;
+          const Vec3 x = s.position[i] + dt * v;
+          s.position[i] = x;
+          next_moved = next_moved || neighbours_.moved_too_far(i, x);
+        }
+        s.velocity[i] = v;
+        s.angular_velocity[i] = w;
       }
     }
 
@@ -418,12 +466,22 @@ void Simulation::evaluate(bool moved, double half_dt) {
       if (kick && !clumps.fixed[c]) {
         clumps.velocity[c] += half_dt * (f / clumps.mass[c] + gravity_);
         clumps.body_angular_momentum[c] += half_dt * (clumps.orientation[c].conjugate() * tq);
-        update_members_of(c);
+        if (drift_next) {  // advance()'s first pass; the members' velocities at the step are never read
+          clumps.velocity[c] += half_dt * (f / clumps.mass[c] + gravity_);
+          clumps.body_angular_momentum[c] += half_dt * (clumps.orientation[c].conjugate() * tq);
+          drift_clump(c, dt);
+          update_members_of(c);
+          for (std::uint32_t m = clumps.first_sphere[c]; m < clumps.first_sphere[c] + clumps.sphere_count[c]; ++m)
+            next_moved = next_moved || neighbours_.moved_too_far(m, s.position[m]);
+        } else {
+          update_members_of(c);
+        }
       }
     }
     }
   }
 
+  for (std::size_t t = 0; t < team_size; ++t) buffers_[t].zeroed = true;
   pair_contacts_ = wall_contacts_ = 0;
   for (std::size_t w = 0; w < wall_count; ++w) wall_force_[w] = wall_torque_[w] = Vec3::Zero();
   for (std::size_t t = 0; t < team_size; ++t) {
@@ -438,6 +496,8 @@ void Simulation::evaluate(bool moved, double half_dt) {
   // A bond that breaks leaves its pair to the contact law from the next step on.
   if (broken_bonds > 0) neighbours_.invalidate();
   forces_valid_ = true;
+  drifted_ = drift_next && kick;
+  drift_moved_ = next_moved;
 }
 
 void Simulation::sort_spatially() {
@@ -706,6 +766,7 @@ void Simulation::load_state(const std::vector<std::uint8_t>& bytes) {
   wall_contacts_ = in.get<std::size_t>();
   bonds_.load(in);
   neighbours_.load(in);
+  neighbours_.weigh_rows(s.radius);
   wall_candidate_offsets_ = in.get_vector<std::uint32_t>();
   wall_candidates_ = in.get_vector<WallCandidate>();
   wall_translation_at_build_ = in.get_vector<Vec3>();
