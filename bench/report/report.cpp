@@ -838,6 +838,209 @@ struct Writer {
       if (fs::exists(image)) embed(image, test + ": " + image.filename().string());
   }
 
+  // ---- the sim-to-real gap (issue 8) ----------------------------------------------------------
+
+  /// A number of a JSON object, or NaN (missing key, null, or not a number).
+  static double num(const json& j, const char* key) {
+    return j.is_object() && j.contains(key) && j[key].is_number() ? j[key].get<double>() : nan;
+  }
+  static std::string str(const json& j, const char* key) {
+    return j.is_object() && j.contains(key) && j[key].is_string() ? j[key].get<std::string>() : std::string();
+  }
+  /// A gap total: a chi2 number, or an object {chi2, rms_z, n, se}.
+  static std::string total_text(const json& t) {
+    if (t.is_number()) return number(t.get<double>(), 4);
+    if (!t.is_object()) return "—";
+    std::string s = "χ² " + number(num(t, "chi2"), 4);
+    if (std::isfinite(num(t, "se"))) s += " ± " + number(num(t, "se"), 2);
+    if (std::isfinite(num(t, "n"))) s += " over " + std::to_string(static_cast<int>(num(t, "n"))) + " observables";
+    if (std::isfinite(num(t, "rms_z"))) s += ", rms z " + number(num(t, "rms_z"), 3);
+    return s;
+  }
+
+  /// The gap section, from the JSON of `calbench gap diagnose --json` (bench/gap/where.hpp, and the
+  /// ranking of bench/gap/diagnose.hpp when the file has one); keys it lacks are left out, not faked.
+  void gap_section() {
+    section("gap", "Sim-to-real gap");
+    const fs::path file = gap_file();
+    const std::string make =
+        "`calbench gap diagnose MEASUREMENTS --results LAB_DIR --campaign " + folder.dir.string() + " --json > " +
+        (folder.dir / gap_diagnosis_file).string() + "` (MEASUREMENTS: a measurement file, or `paper` for the "
+        "paper's own; `calbench reproduce` writes it in its gap stage)";
+    if (!fs::exists(file)) {
+      missing("No gap diagnosis: " + file.string() + " does not exist. Make one with " + make + ".");
+      return;
+    }
+    json g;
+    try {
+      g = json::parse(io::read_file(file));
+    } catch (const json::exception& e) {
+      missing("The gap diagnosis " + file.string() + " is not JSON (" + e.what() + "); make it again with " + make + ".");
+      return;
+    }
+    if (!g.is_object() || !g.contains("where") || !g["where"].is_array()) {
+      missing("The gap diagnosis " + file.string() + " has no \"where\" list; make it again with " + make + ".");
+      return;
+    }
+    const double cutoff = std::isfinite(num(g, "cutoff")) ? num(g, "cutoff") : 3.0;
+    body << "<p>The measurements (reality) against calbench's simulations of the same tests, read from <code>"
+         << escape(file.string()) << "</code>" << (str(g, "measurements").empty() ? "" : " (measurements: <code>" + escape(str(g, "measurements")) + "</code>)")
+         << ". Per observable the standardised residual z = (measured − simulated) / √(se_measured² + "
+            "se_simulated²); per test the implausibility I = max |z| over the observables whose measurement has an "
+            "sd (history matching; implausible above " << number(cutoff, 3) << ", Pukelsheim's three-sigma rule). "
+            "A measurement without an sd gives only a bound on |z| (marked *) and is not counted.</p>\n";
+
+    // The verdict first, stated plainly.
+    std::vector<std::string> implausible;
+    int determined = 0;
+    for (const auto& t : g["where"]) {
+      if (std::isfinite(num(t, "implausibility"))) ++determined;
+      if (t.value("implausible", false))
+        implausible.push_back(str(t, "test") + " (worst: " + str(t, "worst") + ", I = " + fixed(num(t, "implausibility"), 2) + ")");
+    }
+    std::string verdict = str(g, "verdict");
+    std::string derived;
+    if (!implausible.empty()) {
+      derived = "A significant gap: implausible at I > " + number(cutoff, 3) + " in";
+      for (std::size_t i = 0; i < implausible.size(); ++i) derived += (i ? ", " : " ") + implausible[i];
+      derived += ".";
+    } else if (determined > 0) {
+      derived = "No significant gap: no test's implausibility exceeds " + number(cutoff, 3) + " (" +
+                std::to_string(determined) + " tests with a counted observable).";
+    } else {
+      derived = "Undetermined: no measured observable with an sd has a simulated twin, so no test's implausibility "
+                "could be computed.";
+    }
+    body << "<p><strong>Verdict: " << escape(verdict.empty() ? derived : verdict) << "</strong>";
+    if (!verdict.empty()) body << " " << escape(derived);
+    body << "</p>\n";
+
+    // Where: per test, then per observable.
+    std::vector<std::vector<std::string>> trows;
+    for (const auto& t : g["where"]) {
+      const double imp = num(t, "implausibility");
+      const std::string status = !std::isfinite(imp) ? "undetermined (no measured sd)"
+                                 : t.value("implausible", false) ? "IMPLAUSIBLE" : "consistent";
+      trows.push_back({text(str(t, "test")), ours(fixed(imp, 2)),
+                       t.value("implausible", false) ? td(escape(status), "text bad") : text(status), text(str(t, "worst"))});
+    }
+    body << table("Where: the implausibility of each test (max |z| over its counted observables)",
+                  {"test", "implausibility I", "", "worst observable"}, trows);
+    std::vector<std::vector<std::string>> rows;
+    struct Point {
+      std::string label;
+      double z;
+      bool counted;
+    };
+    std::vector<Point> points;
+    for (const auto& t : g["where"])
+      for (const auto& r : t.value("residuals", json::array())) {
+        const double m = num(r, "measured"), sim = num(r, "simulated"), z = num(r, "z");
+        const bool counted = r.value("counted", false);
+        const auto pm = [](double v, double se) { return std::isfinite(se) ? number(v, 4) + " ± " + number(se, 2) : number(v, 4); };
+        rows.push_back({text(str(t, "test")), text(str(r, "observable")), text(str(r, "unit")),
+                        real(pm(m, num(r, "measured_standard_error"))), ours(pm(sim, num(r, "simulated_standard_error"))),
+                        std::isfinite(m) && std::isfinite(sim) ? diff(sim - m) : td("—", "diff"),
+                        std::isfinite(z) ? td(fixed(z, 2, true) + (counted ? "" : "*"),
+                                              counted && std::abs(z) > cutoff ? "bad" : "")
+                                         : "—",
+                        text(str(r, "note"))});
+        if (std::isfinite(z)) points.push_back({str(t, "test") + "." + str(r, "observable"), z, counted});
+      }
+    body << table("Residuals: each measured observable beside its simulated twin (± standard errors); difference "
+                  "= calbench − reality; z = (measured − simulated) / se",
+                  {"test", "observable", "unit", "measured (reality)", "simulated (calbench)", "difference", "z", "note"},
+                  rows);
+    if (points.empty()) {
+      missing("No standardised residual to plot: no observable has an uncertainty on either side.");
+    } else {
+      std::ostringstream counted, bound, tics;
+      double zmax = cutoff + 1;
+      for (std::size_t i = 0; i < points.size(); ++i) {
+        std::string label = points[i].label;
+        label.erase(std::remove_if(label.begin(), label.end(), [](char c) { return c == '"' || c == '\\'; }), label.end());
+        (points[i].counted ? counted : bound) << points[i].z << ' ' << i + 1 << '\n';
+        tics << (i ? ", " : "") << '"' << label << "\" " << i + 1;
+        zmax = std::max(zmax, std::abs(points[i].z) * 1.1);
+      }
+      // gnuplot warns on an empty data file: each series is plotted only if it has points.
+      std::vector<std::string> series;
+      if (!counted.str().empty()) {
+        figures.write_artefact("gap_z_counted.dat", "# z, row\n" + counted.str());
+        series.push_back("'gap_z_counted.dat' using 1:2 with points pt 7 ps 1.6 lc rgb '#1f5fbf' title 'z (counted)'");
+      }
+      if (!bound.str().empty()) {
+        figures.write_artefact("gap_z_bound.dat", "# z (measurement without sd: a bound, not counted), row\n" + bound.str());
+        series.push_back("'gap_z_bound.dat' using 1:2 with points pt 6 ps 1.6 lc rgb '#888888' title '|z| bound (no measured sd)'");
+      }
+      std::string plot_command = "plot ";
+      for (std::size_t i = 0; i < series.size(); ++i) plot_command += (i ? ", " : "") + series[i];
+      const std::string c = number(cutoff, 3);
+      plot("gap_residuals.png",
+           "set xlabel 'standardised residual z = (measured - simulated) / se'\nset ytics (" + tics.str() +
+               ")\nset yrange [0.5:" + std::to_string(points.size()) + ".5] reverse\nset xrange [" + number(-zmax, 3) +
+               ":" + number(zmax, 3) + "]\nset grid xtics\nset key top left box opaque\n"
+               "set title 'Sim-to-real gap: standardised residuals'\n"
+               "set object 1 rect from -" + c + ", graph 0 to " + c + ", graph 1 fc rgb '#eaf7ea' fs solid 0.6 noborder behind\n" +
+               plot_command,
+           "Standardised residuals per observable; the shaded band is |z| ≤ " + c +
+               ". Hollow points: the measurement has no sd, so |z| is only an upper bound.");
+    }
+    const auto miss = g.value("missing", json::array());
+    if (!miss.empty()) {
+      body << "<h3>Measured but not compared</h3>\n<ul class=\"note\">\n";
+      for (const auto& m : miss) body << "<li>" << escape(m.is_string() ? m.get<std::string>() : m.dump()) << "</li>\n";
+      body << "</ul>\n";
+    }
+
+    // Which effect, and how far: only when the file has the ranking.
+    if (g.contains("gap_before")) body << "<p>Gap before any effect: " << escape(total_text(g["gap_before"])) << ".</p>\n";
+    if (!g.contains("ranking") || !g["ranking"].is_array()) {
+      note("Which effect explains the gap, and how far adding it closes it: not in this diagnosis file (it has no "
+           "\"ranking\"; bench/gap/diagnose.hpp writes one).");
+      return;
+    }
+    if (g["ranking"].empty()) {
+      note("The ranking is empty: no candidate effect was assessed.");
+      return;
+    }
+    std::vector<std::vector<std::string>> rk;
+    int rank = 0;
+    for (const auto& r : g["ranking"]) {
+      std::string value = r.contains("value") ? (r["value"].is_string() ? r["value"].get<std::string>()
+                                                 : r["value"].is_number() ? number(r["value"].get<double>(), 4)
+                                                                          : "—")
+                                              : "—";
+      if (!str(r, "unit").empty() && r.contains("value") && r["value"].is_number()) value += " " + str(r, "unit");
+      std::string verdict_cell = r.value("significant", false) ? "significant" : r.value("explains", false) ? "explains (not significant)" : "";
+      if (r.value("confirmed", false)) verdict_cell += std::string(verdict_cell.empty() ? "" : "; ") + "confirmed by a run";
+      std::string shifts;
+      for (const auto& o : r.value("observables", json::array())) {
+        const double zb = num(o, "z_before"), za = num(o, "z_after");
+        if (std::isfinite(zb) && std::isfinite(za) && std::abs(za - zb) < 0.005) continue;
+        shifts += (shifts.empty() ? "" : "; ") + str(o, "test") + "." + str(o, "observable") + " " + fixed(zb, 2, true) +
+                  " → " + fixed(za, 2, true);
+      }
+      rk.push_back({std::to_string(++rank), text(str(r, "effect")), text(str(r, "stage")), text(str(r, "parameter")),
+                    ours(escape(value)), ours(fixed(num(r, "score"), 1)),
+                    r.contains("gap_before") ? ours(escape(total_text(r["gap_before"]))) : "—",
+                    r.contains("gap_after") ? ours(escape(total_text(r["gap_after"])) +
+                                                   (std::isfinite(num(r, "gap_after_se")) ? " ± " + number(num(r, "gap_after_se"), 2) : ""))
+                                            : "—",
+                    r.contains("gap_after_predicted") ? ours(escape(total_text(r["gap_after_predicted"]))) : "—",
+                    text(verdict_cell), text(shifts.empty() ? str(r, "note") : shifts)});
+    }
+    body << table("Which effect: candidate effects ranked by score (ΔAIC = χ²before − χ²after − 2 for one extra "
+                  "parameter; explains above 0, significant above " +
+                      number(std::isfinite(num(g, "significant_score")) ? num(g, "significant_score") : 10.0, 3) +
+                      "), each re-calibrated with its parameter free",
+                  {"rank", "effect", "stage", "parameter", "value", "score", "χ² before", "χ² after (± se)",
+                   "χ² after, predicted", "", "z before → after"},
+                  rk);
+  }
+
+  fs::path gap_file() const { return in.gap.empty() ? folder.dir / gap_diagnosis_file : in.gap; }
+
   std::string document() const {
     std::ostringstream d;
     const std::string title = in.title.empty() ? "Calibration report: " + campaign().name : in.title;
@@ -896,6 +1099,7 @@ ReportOutcome write_report(const ReportInputs& in) {
   w.imaging_section();
   w.optimum_section();
   w.lab_section();
+  w.gap_section();
 
   const std::string html = w.document();
   if (w.out.html.has_parent_path()) fs::create_directories(w.out.html.parent_path());

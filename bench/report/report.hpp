@@ -4,7 +4,12 @@
 // (Table 1), the levels (Table 2), the design and its responses (Table 3), the ANOVA (Table 4),
 // the equations (eq. (10)), the normal plot of residuals (Figure 8), the single-factor curves
 // (Figure 9), the interaction contours (Figure 10), the image-processing stages of one pile
-// (Figure 6) with rendered piles, the optimum (eq. (11)) and the verification runs (section 3.2).
+// (Figure 6) with rendered piles, the optimum (eq. (11)) and the verification runs (section 3.2);
+// then beyond the paper, the sim-to-real gap (issue 8): where the measurements depart from the
+// simulations (standardised residuals, per-test implausibility, a plot of z) and, when the
+// diagnosis file has them, the candidate effects ranked and the verdict ("no significant gap"
+// included), read from CAMPAIGN_DIR/gap/diagnosis.json, the JSON of `calbench gap diagnose
+// MEASUREMENTS --results LAB_DIR --campaign CAMPAIGN_DIR --json` (`calbench reproduce` writes it).
 // Source of every paper number: Liu et al., "Calibration and Test of Contact Parameters between
 // Chopped Cotton Stalks Using Response Surface Methodology" (open access), through data/cotton_stalk.
 //
@@ -24,6 +29,9 @@
 
 namespace calbench::report {
 
+/// Where the report reads the gap diagnosis, relative to the campaign folder.
+inline constexpr const char* gap_diagnosis_file = "gap/diagnosis.json";
+
 struct ReportInputs {
   std::filesystem::path campaign_dir;
   std::vector<std::filesystem::path> lab_dirs;  ///< result folders of `calbench run NAME`
@@ -32,6 +40,7 @@ struct ReportInputs {
   bool pdf_required = false;  ///< a PDF that cannot be made is an error (else a note)
   std::string paper_data;     ///< folder of edited copies of data/cotton_stalk; empty: embedded
   std::string title;          ///< empty: "Calibration report: CAMPAIGN"
+  std::filesystem::path gap;  ///< the gap diagnosis JSON; empty: CAMPAIGN_DIR/gap_diagnosis_file
 };
 
 struct ReportOutcome {

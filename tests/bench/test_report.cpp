@@ -17,6 +17,8 @@
 
 #include "bench/campaign/analysis.hpp"
 #include "bench/campaign/runner.hpp"
+#include "bench/gap/measurements.hpp"
+#include "bench/gap/where.hpp"
 #include "bench/io/files.hpp"
 #include "bench/lab/lab_test.hpp"
 #include "bench/paper/paper_data.hpp"
@@ -98,6 +100,17 @@ fs::path fixture_campaign(const fs::path& dir) {
   return dir;
 }
 
+/// A gap diagnosis as `calbench gap diagnose --json` writes it: the where part from the library
+/// (bench/gap/where.hpp) for the restitution test, whose simulated restitution is `simulated` (sd
+/// 0.02 over 5 drops) against a measurement of 0.52 +- 0.03 (n = 10).
+nlohmann::json gap_where(double simulated) {
+  const auto measured = calbench::gap::parse_measurements(
+      "[restitution.restitution]\nmean = 0.52\nsd = 0.03\nn = 10\n", "fixture.toml", ".");
+  const nlohmann::json result{{"test", "restitution"}, {"mean", simulated}, {"sd", 0.02}, {"n", 5},
+                              {"standard_error", 0.02 / std::sqrt(5.0)}};
+  return calbench::gap::where_json(calbench::gap::locate_gap(measured, {{"restitution", result}}));
+}
+
 /// The text of the section with this id (from its <h2> to the next).
 std::string section_of(const std::string& html, const std::string& id) {
   const auto start = html.find("<h2 id=\"" + id + "\"");
@@ -161,6 +174,23 @@ TEST_CASE("A report on a campaign with EDEM's Table 3 as responses shows zero di
   lab.show_progress = false;
   calbench::lab::run_lab_test("restitution", lab);
 
+  // A diagnosis with the ranking of bench/gap/diagnose.hpp: an implausible restitution, one effect
+  // that explains it significantly, one that does not.
+  auto gap = gap_where(0.60);
+  gap["ranking"] = {{{"effect", "image_threshold"}, {"stage", "observation"}, {"parameter", "threshold"}, {"unit", "1"},
+                     {"value", 0.4}, {"score", 12.5}, {"explains", true}, {"significant", true}, {"confirmed", true},
+                     {"gap_before", 20.1}, {"gap_after", 5.6}, {"gap_after_predicted", 5.2}, {"gap_after_se", 1.1},
+                     {"observables", {{{"test", "restitution"}, {"observable", "restitution"}, {"z_before", 4.2},
+                                       {"z_after", 0.3}}}}},
+                    {{"effect", "drop_height"}, {"stage", "procedure"}, {"parameter", "height"}, {"unit", "m"},
+                     {"value", 0.6}, {"score", -1.5}, {"explains", false}, {"significant", false}, {"confirmed", false},
+                     {"gap_before", 20.1}, {"gap_after", 19.6}, {"gap_after_predicted", 19.6}, {"gap_after_se", 2.0},
+                     {"observables", nlohmann::json::array()}}};
+  gap["verdict"] = "the gap is explained by image_threshold (significant)";
+  gap["gap_before"] = {{"chi2", 20.1}, {"rms_z", 4.48}, {"n", 1}, {"se", 2.0}};
+  fs::create_directories(dir / "gap");
+  calbench::io::write_file_atomically(dir / rp::gap_diagnosis_file, gap.dump(2));
+
   const auto chromium = rp::find_chromium();
   rp::ReportInputs in;
   in.campaign_dir = dir;
@@ -172,7 +202,7 @@ TEST_CASE("A report on a campaign with EDEM's Table 3 as responses shows zero di
   CHECK(r.analysed);
   const std::string html = calbench::io::read_file(r.html);
   for (const char* id : {"inputs", "levels", "design", "anova", "equations", "residuals", "single-factor",
-                         "interactions", "imaging", "optimum", "lab"}) {
+                         "interactions", "imaging", "optimum", "lab", "gap"}) {
     INFO(id);
     CHECK(std::find(r.sections.begin(), r.sections.end(), id) != r.sections.end());
   }
@@ -197,7 +227,22 @@ TEST_CASE("A report on a campaign with EDEM's Table 3 as responses shows zero di
   CHECK_THAT(section_of(html, "design"), Catch::Contains("class=\"peer\""));
   // Figure 6: the six stages and the rendered view; Figures 8-10 and the lab test's plots.
   CHECK_THAT(section_of(html, "imaging"), Catch::Contains("view_plus_x.c_binarised.png"));
-  CHECK(r.images >= 6 + 1 + 1 + 1 + 3 + 1);
+  CHECK(r.images >= 6 + 1 + 1 + 1 + 3 + 1 + 1);
+  // The gap section: the verdict as the file states it, the where part with the residual's z, the
+  // plot of z, and both ranked effects with the observable the first one moves.
+  const std::string gap_html = section_of(html, "gap");
+  CHECK_THAT(gap_html, Catch::Contains("Verdict: the gap is explained by image_threshold (significant)"));
+  CHECK_THAT(gap_html, Catch::Contains("A significant gap: implausible at I &gt; 3 in restitution"));
+  const double z = gap["where"][0]["residuals"][0]["z"].get<double>();
+  CHECK(z < -3);  // 0.52 measured against 0.60 simulated
+  CHECK_THAT(gap_html, Catch::Contains("<td class=\"bad\">" + rp::fixed(z, 2, true) + "</td>"));
+  CHECK_THAT(gap_html, Catch::Contains("IMPLAUSIBLE"));
+  CHECK(fs::exists(r.figures / "gap_residuals.png"));
+  CHECK(fs::exists(r.figures / "gap_residuals.gp"));
+  CHECK_THAT(gap_html, Catch::Contains("image_threshold") && Catch::Contains("drop_height"));
+  CHECK_THAT(gap_html, Catch::Contains("restitution.restitution +4.20 → +0.30"));
+  CHECK_THAT(gap_html, Catch::Contains("χ² 20.1 ± 2 over 1 observables, rms z 4.48"));
+  CHECK(gap_html.find("<img") != std::string::npos);
 
   // Self-contained: no script, no outside reference in any src, href or url().
   CHECK(html.find("<script") == std::string::npos);
@@ -316,4 +361,42 @@ TEST_CASE("calbench report writes the HTML, skips the PDF with a reason when Chr
   const auto not_campaign = run_calbench("report \"" + tmp.path.string() + "\" --no-pdf");
   CHECK(not_campaign.status == 2);
   CHECK_THAT(not_campaign.err, Catch::Contains("not a campaign folder"));
+}
+
+TEST_CASE("The report's gap section says how to make a diagnosis when there is none, states \"no significant gap\" "
+          "plainly, and leaves out the ranking a diagnosis does not have",
+          "[cli]") {
+  TemporaryFolder tmp;
+  const auto dir = fixture_campaign(tmp.path / "campaign");
+  rp::ReportInputs in;
+  in.campaign_dir = dir;
+  in.html = tmp.path / "none.html";
+  const auto none = rp::write_report(in);
+  CHECK(std::find(none.sections.begin(), none.sections.end(), "gap") != none.sections.end());
+  const std::string none_html = section_of(calbench::io::read_file(none.html), "gap");
+  CHECK_THAT(none_html, Catch::Contains("No gap diagnosis") && Catch::Contains("calbench gap diagnose") &&
+                            Catch::Contains((dir / rp::gap_diagnosis_file).string()));
+  REQUIRE(none.notes.size() == 1);
+  CHECK_THAT(none.notes[0], Catch::Contains("calbench gap diagnose"));
+
+  // The where part only (no ranking, no verdict key), the simulation within the measurement's
+  // uncertainty: the verdict is stated from the implausibilities, and the ranking is said to be absent.
+  const auto where = gap_where(0.525);
+  REQUIRE(where["where"][0]["implausible"] == false);
+  const fs::path file = tmp.path / "elsewhere" / "diagnosis.json";
+  fs::create_directories(file.parent_path());
+  calbench::io::write_file_atomically(file, where.dump(2));
+  in.html = tmp.path / "consistent.html";
+  in.gap = file;
+  const auto consistent = rp::write_report(in);
+  INFO("notes: " << nlohmann::json(consistent.notes).dump());
+  CHECK(consistent.notes.empty());
+  CHECK(consistent.images == none.images + 1);  // the plot of z
+  const std::string html = section_of(calbench::io::read_file(consistent.html), "gap");
+  CHECK_THAT(html, Catch::Contains("Verdict: No significant gap: no test&#39;s implausibility exceeds 3"));
+  CHECK_THAT(html, Catch::Contains(file.string()));
+  CHECK_THAT(html, Catch::Contains("consistent"));
+  CHECK_THAT(html, Catch::Contains("not in this diagnosis file"));
+  CHECK(html.find("IMPLAUSIBLE") == std::string::npos);
+  CHECK(html.find("Which effect: candidate effects ranked") == std::string::npos);
 }
