@@ -4,6 +4,8 @@
 //   lab           every registered single-particle lab test but repose, into OUT/lab/NAME
 //   campaign      the repose CCD campaign into OUT/campaign (resumable)
 //   verification  analysis, optimum (eq. (11)) and the verification runs at it
+//   gap           the sim-to-real gap diagnosis of the paper's measurements against the lab results
+//                 and the calibrated campaign (OUT/campaign/gap/diagnosis.json, read by the report)
 //   report        OUT/report.html and OUT/report.pdf
 // (bench/reproduce/pipeline.hpp). A second run with the same --out continues where the first
 // stopped. Stages calbench does not have are listed as such, never faked.
@@ -11,7 +13,7 @@
 // --json keys (a public interface): version, data, seed, quick, comparisons [{where, item, printed,
 // computed, agrees}], agreeing, compared, eliminated, paper_optimum_prediction_deg, optimization
 // {solutions, surface}, not_yet_built, reality, stages (the stages run), and one key per simulation
-// stage, null when it was not run: lab, campaign, verification, report (keys in pipeline.hpp),
+// stage, null when it was not run: lab, campaign, verification, gap, report (keys in pipeline.hpp),
 // wall_seconds.
 #include <chrono>
 #include <cmath>
@@ -27,6 +29,7 @@
 #include "bench/lab/lab_test.hpp"
 #include "bench/paper/paper_data.hpp"
 #include "bench/reproduce/paper_statistics.hpp"
+#include "bench/report/report.hpp"
 #include "bench/reproduce/pipeline.hpp"
 #include "bench/version.hpp"
 #include "data/embedded.hpp"
@@ -36,7 +39,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const char* const stage_names[] = {"statistics", "lab", "campaign", "verification", "report"};
+const char* const stage_names[] = {"statistics", "lab", "campaign", "verification", "gap", "report"};
 
 struct Options {
   std::string out = "calbench-reproduce";
@@ -48,6 +51,8 @@ struct Options {
   std::string campaign;
   std::vector<std::string> lab_tests;
   bool lab_tests_given = false;
+  std::vector<std::string> gap_effects;
+  bool gap_effects_given = false;
   int jobs = 0;
   int threads = 1;
   bool no_pdf = false;
@@ -190,9 +195,28 @@ std::string stages_text(const paper::PaperData& paper, const nlohmann::json& j) 
          << " deg, " << fixed(100 * (paper.verification_mean_deg - paper.target_deg) / paper.target_deg, 2) << " %)\n";
     if (!v["error"].get<std::string>().empty()) os << "  error: " << v["error"].get<std::string>() << '\n';
   }
+  if (!j["gap"].is_null()) {
+    const auto& g = j["gap"];
+    os << "\nStage 6. Sim-to-real gap: the paper's measurements against these simulations (beyond the paper)\n";
+    if (!g["error"].get<std::string>().empty()) {
+      os << "  error: " << g["error"].get<std::string>() << '\n';
+    } else {
+      for (const auto& t : g["tests"])
+        os << "  " << t["test"].get<std::string>() << ": implausibility "
+           << (t["implausibility"].is_null() ? std::string("undetermined") : fixed(t["implausibility"].get<double>(), 2))
+           << (t["implausible"].get<bool>() ? " IMPLAUSIBLE (worst: " + t["worst"].get<std::string>() + ")" : std::string())
+           << '\n';
+      if (g["ranking"].is_array())
+        for (const auto& r : g["ranking"])
+          os << "  effect " << r["effect"].get<std::string>() << ": score " << fixed(r["score"].get<double>(), 1)
+             << (r["significant"].get<bool>() ? " (significant)" : "") << '\n';
+      os << "  verdict: " << g["verdict"].get<std::string>() << "; " << g["missing"].get<int>()
+         << " measured observables not compared; " << g["file"].get<std::string>() << '\n';
+    }
+  }
   if (!j["report"].is_null()) {
     const auto& r = j["report"];
-    os << "\nStage 6. The report\n";
+    os << "\nStage 7. The report\n";
     if (!r["error"].get<std::string>().empty()) {
       os << "  error: " << r["error"].get<std::string>() << '\n';
     } else {
@@ -275,6 +299,12 @@ void run(const Options& opt) {
       if (n != "none") names.push_back(n);
     po.lab_tests = names;
   }
+  if (opt.gap_effects_given) {
+    std::vector<std::string> names;
+    for (const auto& n : opt.gap_effects)
+      if (n != "none") names.push_back(n);
+    po.gap_effects = names;
+  }
   po.jobs = opt.jobs;
   po.threads = opt.threads;
   po.pdf = !opt.no_pdf;
@@ -290,7 +320,7 @@ void run(const Options& opt) {
   json["stages"] = nlohmann::json::array();
   for (const char* s : stage_names)
     if (has(s)) json["stages"].push_back(s);
-  for (const char* k : {"lab", "campaign", "verification", "report"}) json[k] = nullptr;
+  for (const char* k : {"lab", "campaign", "verification", "gap", "report"}) json[k] = nullptr;
   write_file_atomically(fs::path(opt.out) / "paper_statistics.json", json.dump(2) + "\n");
 
   std::vector<fs::path> lab_dirs;
@@ -308,6 +338,11 @@ void run(const Options& opt) {
   if (has("verification")) {
     announce("verification: analysis, optimum and verification runs");
     json["verification"] = reproduce::run_verification_stage(po);
+  }
+  if (has("gap")) {
+    announce("gap: the paper's measurements against the lab results, into " +
+             (fs::path(opt.out) / "campaign" / report::gap_diagnosis_file).string());
+    json["gap"] = reproduce::run_gap_stage(po);
   }
   if (has("report")) {
     announce("report: " + (fs::path(opt.out) / "report.html").string());
@@ -331,7 +366,7 @@ void run(const Options& opt) {
 
   // A stage that failed is an error of the whole command, once everything that could be written is.
   std::string failed;
-  for (const char* k : {"campaign", "verification", "report"})
+  for (const char* k : {"campaign", "verification", "gap", "report"})
     if (!json[k].is_null() && !json[k]["error"].get<std::string>().empty()) failed += std::string(failed.empty() ? "" : ", ") + k;
   if (!json["lab"].is_null() && json["lab"]["failed"].get<int>() > 0)
     failed += std::string(failed.empty() ? "" : ", ") + "lab (" + std::to_string(json["lab"]["failed"].get<int>()) + " tests)";
@@ -344,16 +379,16 @@ void add(CLI::App& root) {
   static Options opt;
   auto* cmd = root.add_subcommand(
       "reproduce", "Run the paper end to end on the embedded default data: statistics, lab tests, the repose "
-                   "campaign, verification and the report (main job)");
+                   "campaign, verification, the sim-to-real gap and the report (main job)");
   cmd->add_option("--out", opt.out, "Folder for the results (a second run continues in it)")->capture_default_str();
   cmd->add_option("--data", opt.data, "Folder with edited copies of data/cotton_stalk (default: embedded)");
   cmd->add_flag("--quick", opt.quick, "Lowest fidelity: lab tests at --quick, the campaign's _quick variant (minutes)");
   cmd->add_flag("--json", opt.json, "Print the results as JSON instead of the summary");
   cmd->add_option("--seed", opt.seed, "Seed of the optimiser's starts and the lab tests' base seed")->capture_default_str();
   cmd->add_option("--stages", opt.stages, "Only these stages (statistics always runs): statistics, lab, campaign, "
-                                          "verification, report")
+                                          "verification, gap, report")
       ->delimiter(',')
-      ->check(CLI::IsMember({"statistics", "lab", "campaign", "verification", "report"}));
+      ->check(CLI::IsMember({"statistics", "lab", "campaign", "verification", "gap", "report"}));
   cmd->add_option("--campaign", opt.campaign, "Campaign file instead of the embedded " +
                                                   std::string(reproduce::default_campaign) + " (or " +
                                                   reproduce::quick_campaign + " with --quick)");
@@ -361,6 +396,10 @@ void add(CLI::App& root) {
                                                 "`none` for none)")
       ->delimiter(',')
       ->each([](const std::string&) { opt.lab_tests_given = true; });
+  cmd->add_option("--gap-effects", opt.gap_effects, "Candidate effects of the gap stage (default: the whole "
+                                                    "catalogue, `calbench gap effects`; `none`: only where the gap lies)")
+      ->delimiter(',')
+      ->each([](const std::string&) { opt.gap_effects_given = true; });
   cmd->add_option("--jobs", opt.jobs, "Campaign runs at once (default: cores / threads per run)")->check(CLI::Range(1, 256));
   cmd->add_option("--threads", opt.threads, "OpenMP threads of each lab test")->capture_default_str()->check(CLI::Range(1, 256));
   cmd->add_flag("--no-pdf", opt.no_pdf, "No PDF of the report");

@@ -1,12 +1,17 @@
 #include "bench/reproduce/pipeline.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <numeric>
 #include <stdexcept>
 
 #include "bench/campaign/analysis.hpp"
 #include "bench/campaign/runner.hpp"
+#include "bench/gap/diagnose.hpp"
+#include "bench/gap/measurements.hpp"
+#include "bench/gap/where.hpp"
 #include "bench/io/files.hpp"
 #include "bench/lab/lab_test.hpp"
 #include "bench/report/report.hpp"
@@ -138,7 +143,9 @@ json run_verification_stage(const PipelineOptions& o) {
   try {
     auto folder = cp::open_campaign_folder(o.out / "campaign");
     const auto& c = folder.campaign;
-    const auto ca = cp::analyze_campaign(folder);
+    cp::CampaignLock lock(folder.dir);
+    // Stored as `campaign analyze` stores it, so `campaign verify` and `report` work on the folder directly.
+    const auto ca = cp::store_analysis(folder).analysis;
     const auto& an = ca.analysis;
     j["analysed"] = true;
     j["r2"] = an.fit.r2;
@@ -156,7 +163,6 @@ json run_verification_stage(const PipelineOptions& o) {
     const double target = *c.target;
     j["target"] = target;
 
-    cp::CampaignLock lock(folder.dir);
     const auto existing = folder.db.runs("verification");
     if (existing.empty()) {
       folder.db.insert_runs(cp::verification_rows(c, best.coded));
@@ -205,6 +211,101 @@ json run_verification_stage(const PipelineOptions& o) {
   } catch (const std::exception& e) {
     j["error"] = e.what();
     o.log(std::string("verification failed: ") + e.what());
+  }
+  return j;
+}
+
+json run_gap_stage(const PipelineOptions& o) {
+  const fs::path file = o.out / "campaign" / report::gap_diagnosis_file;
+  const fs::path results = o.out / "lab";
+  json j{{"file", file.string()}, {"results", results.string()}, {"error", ""}};
+  try {
+    const auto measured = gap::paper_measurements();
+    j["measurements"] = measured.source;
+    gap::DiagnoseOptions d;
+    d.seed = o.seed;
+    d.quick = o.quick;
+    d.threads = o.threads;
+    d.runs = o.out / "campaign" / "gap" / "runs";
+    d.show_progress = o.show_progress;
+    d.log = [&](const std::string& line) { o.log("gap: " + line); };
+    for (const auto& m : measured.measurements) {
+      const fs::path r = results / m.test / "result.json";
+      if (!d.baseline.count(m.test) && fs::exists(r)) d.baseline[m.test] = json::parse(io::read_file(r));
+    }
+    // The campaign's test at its calibrated point: the merged verification runs (bench/gap/diagnose.hpp).
+    try {
+      const auto b = gap::campaign_baseline(o.out / "campaign");
+      d.sets[b.test] = b.sets;
+      if (!b.config_file.empty()) d.config_files[b.test] = b.config_file;
+      if (b.verification) d.baseline[b.test] = *b.verification;
+      j["campaign"] = b.summary;
+    } catch (const std::invalid_argument& e) {
+      j["campaign"] = std::string("not used: ") + e.what();
+    }
+    // Only the tests simulated here: the stage runs no baseline of its own, only the effects' signatures.
+    for (const auto& entry : d.baseline) d.tests.push_back(entry.first);
+    const bool where_only = d.tests.empty() || (o.gap_effects && o.gap_effects->empty());
+    if (o.gap_effects) d.effects = *o.gap_effects;
+    o.log("gap: the paper's measurements (" + measured.source + ") against " + std::to_string(d.baseline.size()) +
+          " simulated tests" + (where_only ? " (where only)" : ", with " + (d.effects.empty() ? std::string("every effect of the catalogue") : std::to_string(d.effects.size()) + " candidate effects")));
+    json diagnosis;
+    gap::WhereReport where;
+    if (where_only) {
+      where = gap::locate_gap(measured, d.baseline);
+      diagnosis = gap::where_json(where);
+    } else {
+      const auto result = gap::diagnose(measured, d);
+      where = result.where;
+      diagnosis = gap::diagnosis_json(result);
+    }
+    if (!where_only) {
+      // The diagnosis compares only the tests given; the measured ones this reproduce did not simulate
+      // are said to be missing, as the where part alone says it.
+      for (const auto& m : measured.measurements)
+        if (std::find(d.tests.begin(), d.tests.end(), m.test) == d.tests.end()) {
+          const std::string line = m.test + "." + m.observable + ": not simulated by this reproduce (no " +
+                                   (results / m.test / "result.json").string() + ", and not the campaign's test)";
+          diagnosis["missing"].push_back(line);
+          where.missing.push_back(line);
+        }
+    }
+    diagnosis["measurements"] = measured.source;
+    diagnosis["results"] = results.string();
+    diagnosis["campaign"] = j["campaign"];
+    fs::create_directories(file.parent_path());
+    io::write_file_atomically(file, diagnosis.dump(2) + "\n");
+
+    json tests = json::array(), implausible = json::array();
+    int compared = 0;
+    bool determined = false;
+    for (const auto& t : where.tests) {
+      tests.push_back({{"test", t.test},
+                       {"implausibility", t.implausibility ? json(*t.implausibility) : json(nullptr)},
+                       {"implausible", t.implausible()},
+                       {"worst", t.worst}});
+      if (t.implausible()) implausible.push_back(t.test);
+      compared += static_cast<int>(t.residuals.size());
+      determined = determined || t.implausibility.has_value();
+    }
+    j["tests"] = tests;
+    j["implausible"] = implausible;
+    j["compared"] = compared;
+    j["missing"] = where.missing.size();
+    json ranking = json::array();
+    for (const auto& r : diagnosis.value("ranking", json::array()))
+      if (ranking.size() < 3)
+        ranking.push_back({{"effect", r.value("effect", "")}, {"score", r.value("score", 0.0)}, {"significant", r.value("significant", false)}});
+    j["ranking"] = where_only ? json(nullptr) : ranking;
+    j["verdict"] = diagnosis.contains("verdict") ? diagnosis["verdict"].get<std::string>()
+                   : !implausible.empty()        ? "significant gap in " + implausible.dump()
+                   : determined                  ? std::string("no significant gap")
+                                                 : std::string("undetermined (no measured sd has a simulated twin)");
+    o.log("gap: " + std::to_string(compared) + " observables compared; " + j["verdict"].get<std::string>() + "; wrote " +
+          file.string());
+  } catch (const std::exception& e) {
+    j["error"] = e.what();
+    o.log(std::string("gap failed: ") + e.what());
   }
   return j;
 }

@@ -9,8 +9,18 @@
 //                 is there at the same fidelity is kept, so a second reproduce continues
 //   campaign      the repose CCD (data/campaigns/cotton_stalk_repose.toml, or its _quick variant)
 //                 into OUT/campaign (section 2.5; resumes as `campaign run` does)
-//   verification  the analysis and optimum of the done runs (sections 3.1-3.2, eq. (11)), then the
-//                 verification runs at the optimum; runs already in the database are reused
+//   verification  the analysis and optimum of the done runs (sections 3.1-3.2, eq. (11)), stored as
+//                 `campaign analyze` stores it (the database and OUT/campaign/analysis.json, so
+//                 `campaign verify` and `campaign status` work on the folder), then the verification
+//                 runs at the optimum; runs already in the database are reused
+//   gap           the sim-to-real gap diagnosis (bench/gap/diagnose.hpp) of the paper's measurements
+//                 (bench/gap/measurements.hpp, `paper`) against this reproduce's simulations: the lab
+//                 results OUT/lab/TEST/result.json and the campaign's test at its calibrated point
+//                 (its verification runs), i.e. `calbench gap diagnose paper --results OUT/lab
+//                 --campaign OUT/campaign`; no baseline is run, only the candidate effects' signature
+//                 and confirming runs, cached in OUT/campaign/gap/runs (a resume reuses them). The
+//                 JSON goes to OUT/campaign/gap/diagnosis.json (bench/report/report.hpp
+//                 gap_diagnosis_file), where the report reads it.
 //   report        OUT/report.html and OUT/report.pdf (bench/report/report.hpp)
 //
 // Through the libraries only (bench/lab, bench/campaign, bench/report): no shell. Each stage
@@ -41,6 +51,9 @@ struct PipelineOptions {
   int threads = 1;               ///< OpenMP threads of each lab test
   bool pdf = true;
   std::string paper_data;        ///< folder of edited copies of data/cotton_stalk; empty: embedded
+  /// Candidate effects of the gap stage: none given, the whole catalogue; an empty list, only where
+  /// the gap lies (no simulation).
+  std::optional<std::vector<std::string>> gap_effects;
   bool show_progress = true;     ///< the lab tests' and the runner's progress lines on stderr
   std::function<void(const std::string&)> log = [](const std::string&) {};  ///< one line per step
 };
@@ -65,6 +78,13 @@ nlohmann::json run_campaign_stage(const PipelineOptions& options);
 /// desirability}, target, runs [{run_id, seed, status, response, relative_error}], launched, done,
 /// failed, mean, sd, relative_error_of_mean, mean_absolute_relative_error, error.
 nlohmann::json run_verification_stage(const PipelineOptions& options);
+
+/// Keys: file (the diagnosis JSON), measurements (their source), results (the lab folder), campaign
+/// (the baseline it gave, or why none), tests [{test, implausibility (or null), implausible, worst}],
+/// implausible (names), compared (residuals), missing (count), ranking (the best three {effect,
+/// score, significant}; null when only the where part ran), verdict, error. The file holds the JSON
+/// of `calbench gap diagnose --json` plus measurements, results and campaign.
+nlohmann::json run_gap_stage(const PipelineOptions& options);
 
 /// Keys: html, pdf (or null), pdf_skipped, images, bytes, sections, notes, error.
 nlohmann::json run_report_stage(const PipelineOptions& options, const std::vector<std::filesystem::path>& lab_dirs);

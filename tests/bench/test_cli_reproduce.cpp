@@ -31,7 +31,7 @@ TEST_CASE("calbench reproduce reproduces every number of Table 4, its fit statis
   CHECK(std::filesystem::exists(dir.path / "paper_statistics.json"));
   // Only the statistics stage ran: the simulation stages are there as keys, and null.
   CHECK(j["stages"] == nlohmann::json::array({"statistics"}));
-  for (const char* stage : {"lab", "campaign", "verification", "report"}) CHECK(j[stage].is_null());
+  for (const char* stage : {"lab", "campaign", "verification", "gap", "report"}) CHECK(j[stage].is_null());
   CHECK_FALSE(std::filesystem::exists(dir.path / "campaign"));
 }
 
