@@ -150,7 +150,9 @@ std::vector<Comparand> predict(const Signature& s, const std::vector<Comparand>&
     const auto neutral = interpolate(s, key, s.parameter.neutral);
     if (!at || !neutral) continue;
     c.simulated += at->value - neutral->value;
-    if (at->standard_error) c.simulated_se = at->standard_error;
+    // The se moves by the signature's change too, so theta = neutral gives the baseline back exactly.
+    if (at->standard_error && neutral->standard_error)
+      c.simulated_se = std::max(0.0, c.simulated_se.value_or(0.0) + *at->standard_error - *neutral->standard_error);
   }
   return out;
 }

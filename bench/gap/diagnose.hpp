@@ -11,7 +11,7 @@
 // 3. Re-calibration with the effect's parameter free: the predicted simulated value of each
 //    observable at theta is the baseline's plus the signature's change from its neutral value,
 //      s_i(theta) = s_i + [g_i(theta) - g_i(neutral)],   g_i piecewise linear (signature.hpp),
-//    with se_sim,i(theta) interpolated alike; chi2(theta) = sum z_i(theta)^2 is minimised over the
+//    with se_sim,i(theta) = se_sim,i + [se_g,i(theta) - se_g,i(neutral)] alike (>= 0); chi2(theta) = sum z_i(theta)^2 is minimised over the
 //    range by a scan of 401 points in the probe coordinate (t or log t) followed by GSL's Brent
 //    minimiser on the scan's best cell. A scan first because a piecewise-linear chi2 of several
 //    observables can have several minima, which a bracketing minimiser alone would miss; Brent then
