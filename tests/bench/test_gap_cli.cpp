@@ -37,13 +37,14 @@ TEST_CASE("gap effects --json lists each effect's name, stage, parameter, neutra
     CHECK(e["parameter"] == "surface_energy");
     CHECK(e["neutral"] == 0.0);
     CHECK(e["range"] == nlohmann::json::array({0.0, 0.5}));
-    CHECK(e["tests"] == nlohmann::json::array({"rolling", "incline"}));
+    CHECK(e["tests"] == nlohmann::json::array({"rolling", "incline", "repose"}));
   }
   CHECK(found);
   const auto human = run_calbench("gap effects");
   CHECK(human.status == 0);
   CHECK_THAT(human.out, Contains("rolling_model [contact]") && Contains("one of cdt epsd"));
-  CHECK_THAT(run_calbench("gap observables").out, Contains("repose.pile_height [m]") && Contains("not simulated"));
+  // Every observable of the catalogue has a reader now (bench/gap/observables.cpp): none is "not simulated".
+  CHECK_THAT(run_calbench("gap observables").out, Contains("repose.pile_height [m]") && !Contains("not simulated"));
 }
 
 TEST_CASE("gap synth writes a measurement file that does not name its effect, and a control diagnoses consistent",
@@ -67,14 +68,14 @@ TEST_CASE("gap synth writes a measurement file that does not name its effect, an
   REQUIRE(run_calbench("gap synth --tests incline --quick --seed 2 --out \"" + control.string() + "\"").status == 0);
   // Same seed, same simulation: only the hidden effect separates the two files.
   CHECK(gap::read_measurements(control).find("incline", "static_friction")->mean != mu->mean);
-  const auto d = run_calbench("gap diagnose \"" + control.string() + "\" --quick --seed 2 --json");
+  const auto d = run_calbench("gap diagnose \"" + control.string() + "\" --quick --seed 2 --effects none --json");
   INFO(d.err);
   REQUIRE(d.status == 0);
   const auto j = nlohmann::json::parse(d.out);
   REQUIRE(j["where"].size() == 1);
   CHECK(j["where"][0]["test"] == "incline");
   CHECK(j["where"][0]["implausible"] == false);  // the control: noise of sd/sqrt(20) against its own model
-  CHECK(!j.contains("ranking"));
+  CHECK(j["ranking"].empty());  // --effects none: the where-part only (ranking: test_gap_diagnose_cli.cpp)
 }
 
 TEST_CASE("gap diagnose compares the paper's measurements with given results and names what it cannot compare",
@@ -83,7 +84,7 @@ TEST_CASE("gap diagnose compares the paper's measurements with given results and
   std::filesystem::create_directories(folder.path / "repose");
   std::ofstream(folder.path / "repose" / "result.json")
       << R"({"test": "repose", "mean": 30.0, "sd": 1.0, "n": 2, "standard_error": 0.7071067811865476})";
-  const auto r = run_calbench("gap diagnose paper --results \"" + folder.path.string() + "\"");
+  const auto r = run_calbench("gap diagnose paper --effects none --results \"" + folder.path.string() + "\"");
   INFO(r.err);
   REQUIRE(r.status == 0);
   CHECK_THAT(r.out, Contains("repose") && Contains("26.45") && Contains("IMPLAUSIBLE"));
