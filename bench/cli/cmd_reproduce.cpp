@@ -15,6 +15,7 @@
 // {solutions, surface}, not_yet_built, reality, stages (the stages run), and one key per simulation
 // stage, null when it was not run: lab, campaign, verification, gap, report (keys in pipeline.hpp),
 // wall_seconds.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -299,11 +300,16 @@ void run(const Options& opt) {
       if (n != "none") names.push_back(n);
     po.lab_tests = names;
   }
+  // By default the gap stage only says where the gap lies (no simulation): ranking the whole
+  // catalogue at default fidelity costs two repose signatures of 5 piles per effect, hours on 2 cores.
+  po.gap_effects = std::vector<std::string>{};
   if (opt.gap_effects_given) {
     std::vector<std::string> names;
     for (const auto& n : opt.gap_effects)
-      if (n != "none") names.push_back(n);
-    po.gap_effects = names;
+      if (n != "none" && n != "all") names.push_back(n);
+    const bool all = std::find(opt.gap_effects.begin(), opt.gap_effects.end(), "all") != opt.gap_effects.end();
+    if (all) po.gap_effects.reset();
+    else po.gap_effects = names;
   }
   po.jobs = opt.jobs;
   po.threads = opt.threads;
@@ -396,8 +402,8 @@ void add(CLI::App& root) {
                                                 "`none` for none)")
       ->delimiter(',')
       ->each([](const std::string&) { opt.lab_tests_given = true; });
-  cmd->add_option("--gap-effects", opt.gap_effects, "Candidate effects of the gap stage (default: the whole "
-                                                    "catalogue, `calbench gap effects`; `none`: only where the gap lies)")
+  cmd->add_option("--gap-effects", opt.gap_effects, "Candidate effects the gap stage ranks (`calbench gap effects`; "
+                                                    "`all`: the whole catalogue; default `none`: only where the gap lies)")
       ->delimiter(',')
       ->each([](const std::string&) { opt.gap_effects_given = true; });
   cmd->add_option("--jobs", opt.jobs, "Campaign runs at once (default: cores / threads per run)")->check(CLI::Range(1, 256));

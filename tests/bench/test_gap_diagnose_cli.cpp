@@ -70,7 +70,7 @@ fs::path fixture_campaign(const fs::path& dir, bool analyse, bool verify) {
 
 TEST_CASE("A tilt rate hidden in synthetic incline and rolling data ranks first among cheap effects, and a re-run "
           "reuses every run",
-          "[cli]") {
+          "[slow]") {  // 2 min 16 s of diagnosis with a cold cache on 2 cores
   TemporaryFolder folder;
   const auto hidden = folder.path / "hidden.toml";
   const auto s = run_calbench("gap synth --tests incline,rolling --quick --seed 11 --effect tilt_rate=4 --out \"" +
