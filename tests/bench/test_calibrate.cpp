@@ -31,23 +31,6 @@ calbench::test::SmallCampaign tiny_campaign() {
   return c;
 }
 
-// A run's result JSON as two runs of the same simulation share it: without the run's own folder
-// (the campaigns live in different folders) and its wall times.
-void drop_wall_times(nlohmann::json& j) {
-  if (!j.is_object() && !j.is_array()) return;
-  if (j.is_object()) j.erase("wall_seconds");
-  for (auto& v : j) drop_wall_times(v);
-}
-
-nlohmann::json comparable(const std::string& result_json, const fs::path& campaign_dir) {
-  std::string s = result_json;
-  const std::string dir = fs::absolute(campaign_dir).string();
-  for (std::size_t at = s.find(dir); at != std::string::npos; at = s.find(dir, at)) s.replace(at, dir.size(), "DIR");
-  auto j = nlohmann::json::parse(s);
-  drop_wall_times(j);
-  return j;
-}
-
 }  // namespace
 
 TEST_CASE("calbench calibrate stores what campaign run, analyze and verify store, and a second call runs nothing",
@@ -87,7 +70,7 @@ TEST_CASE("calbench calibrate stores what campaign run, analyze and verify store
     CHECK(ra[i].seed == rb[i].seed);
     CHECK(ra[i].actual == rb[i].actual);
     CHECK(ra[i].response == rb[i].response);
-    CHECK(comparable(ra[i].result_json, one) == comparable(rb[i].result_json, steps));
+    CHECK(calbench::test::comparable_result(ra[i].result_json, one) == calbench::test::comparable_result(rb[i].result_json, steps));
   }
   const auto aa = nlohmann::json::parse(*a.analysis_json()), ab = nlohmann::json::parse(*b.analysis_json());
   CHECK(aa["coefficients"] == ab["coefficients"]);

@@ -86,23 +86,6 @@ calbench::test::CommandResult run_mpi(const std::string& mpirun, int ranks, cons
   return r;
 }
 
-// A run's result JSON as two runs of the same simulation share it: without the run's own folder
-// (the campaigns live in different folders) and its wall times.
-void drop_wall_times(nlohmann::json& j) {
-  if (!j.is_object() && !j.is_array()) return;
-  if (j.is_object()) j.erase("wall_seconds");
-  for (auto& v : j) drop_wall_times(v);
-}
-
-nlohmann::json comparable(const std::string& result_json, const fs::path& campaign_dir) {
-  std::string s = result_json;
-  const std::string dir = fs::absolute(campaign_dir).string();
-  for (std::size_t at = s.find(dir); at != std::string::npos; at = s.find(dir, at)) s.replace(at, dir.size(), "DIR");
-  auto j = nlohmann::json::parse(s);
-  drop_wall_times(j);
-  return j;
-}
-
 std::map<std::string, int> statuses(const std::vector<cp::RunRow>& rows) {
   std::map<std::string, int> m;
   for (const auto& r : rows) ++m[r.status];
@@ -208,7 +191,7 @@ TEST_CASE("mpirun -np 3 calbench calibrate leaves the same runs, fit, optimum an
     REQUIRE(x.response);
     REQUIRE(y.response);
     CHECK(*y.response == *x.response);  // bit for bit: same seed, same child command
-    CHECK(comparable(y.result_json, mpi_dir) == comparable(x.result_json, serial_dir));
+    CHECK(calbench::test::comparable_result(y.result_json, mpi_dir) == calbench::test::comparable_result(x.result_json, serial_dir));
     CHECK(y.artefacts == x.artefacts);
     CHECK(y.version == x.version);
     CHECK(y.error == x.error);

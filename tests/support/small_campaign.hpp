@@ -10,6 +10,8 @@
 #include <optional>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "bench/io/files.hpp"
 
 namespace calbench::test {
@@ -47,6 +49,23 @@ inline std::string small_campaign_toml(const SmallCampaign& c = {}) {
 inline std::filesystem::path write_small_campaign(const std::filesystem::path& file, const SmallCampaign& c = {}) {
   io::write_file_atomically(file, small_campaign_toml(c));
   return file;
+}
+
+/// A run's result JSON as two runs of the same simulation share it: the campaign folder (the two
+/// campaigns live in different folders) replaced by "DIR", and every wall time dropped.
+inline void drop_wall_times(nlohmann::json& j) {
+  if (!j.is_object() && !j.is_array()) return;
+  if (j.is_object()) j.erase("wall_seconds");
+  for (auto& v : j) drop_wall_times(v);
+}
+
+inline nlohmann::json comparable_result(const std::string& result_json, const std::filesystem::path& campaign_dir) {
+  std::string s = result_json;
+  const std::string dir = std::filesystem::absolute(campaign_dir).string();
+  for (std::size_t at = s.find(dir); at != std::string::npos; at = s.find(dir, at)) s.replace(at, dir.size(), "DIR");
+  auto j = nlohmann::json::parse(s);
+  drop_wall_times(j);
+  return j;
 }
 
 }  // namespace calbench::test
