@@ -14,6 +14,7 @@
 #include "bench/lab/repose.hpp"
 #include "bench/paper/paper_data.hpp"
 #include "imaging/repose_image.hpp"
+#include "tests/bench/repose_cone.hpp"
 #include "tests/support/run_command.hpp"
 
 namespace {
@@ -25,20 +26,9 @@ calbench::config::Document default_document() {
   return calbench::config::Document::parse(calbench::lab::default_config_text("repose"), "embedded:lab/repose.toml");
 }
 
-/// A cone of small spheres, apex height `height` over the base z = 0, side at `angle_deg`: rings of
-/// spheres whose tops lie on the cone surface, so its outer surface has exactly that slope.
-std::vector<Sphere> cone(double angle_deg, double height, double sphere_radius, double cx = 0.0, double cy = 0.0) {
-  std::vector<Sphere> spheres;
-  const double slope = std::tan(angle_deg * M_PI / 180.0), base_radius = height / slope;
-  for (double r = 0.0; r <= base_radius; r += sphere_radius) {
-    const int around = std::max(1, static_cast<int>(std::ceil(2.0 * M_PI * r / sphere_radius)));
-    for (int k = 0; k < around; ++k) {
-      const double phi = 2.0 * M_PI * k / around;
-      const double top = height - slope * r;
-      spheres.push_back({{cx + r * std::cos(phi), cy + r * std::sin(phi), top - sphere_radius}, sphere_radius});
-    }
-  }
-  return spheres;
+std::vector<Sphere> cone(double angle_deg, double height, double sphere_radius, double cx = 0.0, double cy = 0.0,
+                         double base = 0.0) {
+  return calbench::test::repose_cone(angle_deg, height, sphere_radius, cx, cy, base);
 }
 
 }  // namespace

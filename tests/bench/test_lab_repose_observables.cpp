@@ -17,6 +17,7 @@
 #include "bench/lab/lab_test.hpp"
 #include "bench/lab/repose.hpp"
 #include "imaging/repose_image.hpp"
+#include "tests/bench/repose_cone.hpp"
 #include "tests/support/run_command.hpp"
 
 namespace {
@@ -29,19 +30,9 @@ calbench::config::Document default_document() {
   return calbench::config::Document::parse(calbench::lab::default_config_text("repose"), "embedded:lab/repose.toml");
 }
 
-// A cone of small spheres whose tops lie on the surface h = base + height - r tan(angle).
-std::vector<Sphere> cone(double angle_deg, double height, double sphere_radius, double base = 0.0) {
-  std::vector<Sphere> spheres;
-  const double slope = std::tan(angle_deg * M_PI / 180.0), base_radius = height / slope;
-  for (double r = 0.0; r <= base_radius; r += sphere_radius) {
-    const int around = std::max(1, static_cast<int>(std::ceil(2.0 * M_PI * r / sphere_radius)));
-    for (int k = 0; k < around; ++k) {
-      const double phi = 2.0 * M_PI * k / around;
-      spheres.push_back(
-          {{r * std::cos(phi), r * std::sin(phi), base + height - slope * r - sphere_radius}, sphere_radius});
-    }
-  }
-  return spheres;
+std::vector<Sphere> cone(double angle_deg, double height, double sphere_radius, double cx = 0.0, double cy = 0.0,
+                         double base = 0.0) {
+  return calbench::test::repose_cone(angle_deg, height, sphere_radius, cx, cy, base);
 }
 
 struct Measured {
@@ -149,7 +140,7 @@ TEST_CASE("A camera pitched down sees the near toe lower and the apex shortened 
   // test's own chassis is wider than the frame: its base strip sets the base line instead).
   const double angle = 30.0, height = 0.06, radius = height / std::tan(angle * M_PI / 180.0);
   const double a = 10.0 * M_PI / 180.0;
-  const auto spheres = cone(angle, height, 0.002, 0.04);
+  const auto spheres = cone(angle, height, 0.002, 0.0, 0.0, 0.04);
   const double level_height = measure_cone(level, spheres, "+X").geometry.pile_height;
   const double tilted_height = measure_cone(tilted, spheres, "+X").geometry.pile_height;
   CHECK(tilted_height - level_height == Approx(height * (std::cos(a) - 1.0) + radius * std::sin(a)).margin(0.001));
