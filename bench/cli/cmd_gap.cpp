@@ -177,9 +177,10 @@ void add(CLI::App& root) {
 
   static SynthArgs s;
   auto* sy = g.add_subcommand("synth", "Make measurements with hidden effects switched on, with measurement noise");
-  sy->footer("Runs the lab tests with the effects' config overrides, reads their observables and adds noise: "
-             "sd = the simulation's replicate sd (else --relative-sd x |value|), mean = simulated + N(0, sd^2/n). "
-             "The file written does not name the effects.");
+  sy->footer("Runs the lab tests with the effects' config overrides and reads their observables: one with simulated "
+             "repeats is written as their mean, sd and n (each simulated repeat one physical repeat); a fitted one as "
+             "its value and standard error; one without spread gets noise, sd = --relative-sd x |value|, mean = "
+             "simulated + N(0, sd^2/n), n = --repeats. The file written does not name the effects.");
   sy->add_option("--effect", s.effects, "NAME=VALUE of an effect to switch on (repeatable; none: a control)");
   sy->add_option("--tests", s.tests, "Lab tests to run (default: all)")->delimiter(',');
   sy->add_option("--seed", s.options.seed, "Seed of the simulations and the noise")->capture_default_str();
@@ -187,7 +188,7 @@ void add(CLI::App& root) {
   sy->add_flag("--quick", s.options.quick, "Lowest fidelity of every lab test");
   sy->add_option("--threads", s.options.threads, "OpenMP threads per simulation")->capture_default_str()
       ->check(CLI::Range(1, 256));
-  sy->add_option("--repeats", s.options.repeats, "n: physical repeats each synthetic mean stands for")
+  sy->add_option("--repeats", s.options.repeats, "n of an observable without simulated spread")
       ->capture_default_str()->check(CLI::Range(1, 100000));
   sy->add_option("--relative-sd", s.options.relative_sd, "sd / |value| where the simulation gives no spread")
       ->capture_default_str()->check(CLI::Range(0.0, 10.0));

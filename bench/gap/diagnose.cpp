@@ -91,6 +91,7 @@ void replace_with_result(std::vector<Comparand>& cs, const std::string& test, co
       if (o.spec->name == c.observable && o.value) {
         c.simulated = o.value->value;
         c.simulated_se = o.value->standard_error;
+        c.simulated_dof = o.value->dof;
         found = true;
       }
     if (!found) missing.push_back(observable_key(c.test, c.observable));
@@ -113,14 +114,21 @@ double Comparand::sigma() const {
   return std::sqrt(measured_se * measured_se + s * s);
 }
 
-double Comparand::z() const { return (measured - simulated) / sigma(); }
+double Comparand::t() const { return (measured - simulated) / sigma(); }
+
+std::optional<double> Comparand::dof() const {
+  return welch_dof(measured_se, measured_dof, simulated_se.value_or(0.0), simulated_dof);
+}
+
+double Comparand::z() const { return normal_score(t(), dof()); }
 
 std::vector<Comparand> comparands(const WhereReport& where) {
   std::vector<Comparand> out;
   for (const auto& t : where.tests)
     for (const auto& r : t.residuals) {
       if (!r.counted || !r.z || !r.measured_standard_error) continue;
-      out.push_back({r.test, r.observable, r.measured, *r.measured_standard_error, r.simulated, r.simulated_standard_error});
+      out.push_back({r.test, r.observable, r.measured, *r.measured_standard_error, r.simulated, r.simulated_standard_error,
+                     r.measured_dof, r.simulated_dof});
     }
   return out;
 }
@@ -131,7 +139,7 @@ GapTotal total_gap(const std::vector<Comparand>& cs) {
   for (const auto& c : cs) {
     const double z = c.z();
     t.chi2 += z * z;
-    const double d = 2.0 * z * c.simulated_se.value_or(0.0) / c.sigma();
+    const double d = 2.0 * z * normal_score_slope(c.t(), c.dof()) * c.simulated_se.value_or(0.0) / c.sigma();
     variance += d * d;
   }
   t.n = static_cast<int>(cs.size());
@@ -199,6 +207,7 @@ RankedEffect assess(const Signature& s, const std::vector<Comparand>& baseline,
   r.confirmed = confirmed.has_value();
   const auto& after = confirmed ? *confirmed : fit.predicted;
   r.gap_after = total_gap(after);
+  r.after = after;
   r.score = aic_score(r.gap_before.chi2, r.gap_after.chi2);
   r.explains = r.score > 0.0;
   r.significant = r.score > significant_score;
@@ -223,12 +232,42 @@ void rank(std::vector<RankedEffect>& ranking) {
   });
 }
 
+void select_forward(std::vector<RankedEffect>& ranking, const std::vector<Signature>& signatures) {
+  for (auto& r : ranking) {
+    r.selected = false;
+    r.score_given_selected.reset();
+  }
+  if (ranking.empty() || !ranking.front().significant) return;
+  ranking.front().selected = true;
+  ranking.front().score_given_selected = ranking.front().score;
+  std::vector<Comparand> current = ranking.front().after;
+  for (;;) {
+    const double chi2 = chi2_of(current);
+    RankedEffect* best = nullptr;
+    std::vector<Comparand> best_after;
+    for (auto& r : ranking) {
+      if (r.selected) continue;
+      const auto sig = std::find_if(signatures.begin(), signatures.end(), [&](const Signature& s) { return s.effect == r.effect; });
+      if (sig == signatures.end()) continue;
+      auto fit = recalibrate(*sig, current);
+      r.score_given_selected = aic_score(chi2, fit.chi2);
+      if (!best || *r.score_given_selected > *best->score_given_selected) {
+        best = &r;
+        best_after = std::move(fit.predicted);
+      }
+    }
+    if (!best || !(*best->score_given_selected > significant_score)) return;
+    best->selected = true;
+    current = std::move(best_after);
+  }
+}
+
 std::string verdict(const WhereReport& where, const std::vector<RankedEffect>& ranking) {
   bool implausible = false;
   for (const auto& t : where.tests) implausible = implausible || t.implausible();
   std::vector<const RankedEffect*> significant;
   for (const auto& r : ranking)
-    if (r.significant) significant.push_back(&r);
+    if (r.selected) significant.push_back(&r);
   auto describe = [](const RankedEffect& r) {
     return r.effect + " (" + r.stage + ", " + r.parameter + " = " + value_text(r.value) + (r.unit.empty() || r.unit == "1" ? "" : " " + r.unit) +
            ": score " + format("%.1f", r.score) + ", chi2 " + format("%.1f", r.gap_before.chi2) + " -> " +
@@ -241,10 +280,13 @@ std::string verdict(const WhereReport& where, const std::vector<RankedEffect>& r
   }
   if (!significant.empty()) {
     std::string v = describe(*significant.front()) + " explains the gap";
-    if (significant.size() > 1) {
-      v += "; also significant:";
-      for (std::size_t i = 1; i < significant.size(); ++i) v += std::string(i > 1 ? "," : "") + " " + significant[i]->effect;
-    }
+    for (std::size_t i = 1; i < significant.size(); ++i)
+      v += std::string(i > 1 ? "," : "; with it, also") + " " + significant[i]->effect + " (score " +
+           format("%.1f", *significant[i]->score_given_selected) + " given the ones before)";
+    std::string alone;
+    for (const auto& r : ranking)
+      if (r.significant && !r.selected) alone += (alone.empty() ? "" : ", ") + r.effect;
+    if (!alone.empty()) v += "; significant alone but not beyond the selected: " + alone;
     return v;
   }
   if (ranking.empty()) return "the gap is significant, and no candidate effect was tried";
@@ -399,6 +441,7 @@ Diagnosis diagnose(const MeasurementSet& measured_in, const DiagnoseOptions& o) 
     }
   }
   rank(d.ranking);
+  select_forward(d.ranking, d.signatures);
   d.verdict = verdict(d.where, d.ranking);
   return d;
 }
@@ -478,6 +521,8 @@ nlohmann::json diagnosis_json(const Diagnosis& d) {
                        {"score", r.score},
                        {"explains", r.explains},
                        {"significant", r.significant},
+                       {"selected", r.selected},
+                       {"score_given_selected", r.score_given_selected ? nlohmann::json(*r.score_given_selected) : nlohmann::json()},
                        {"confirmed", r.confirmed},
                        {"gap_before", r.gap_before.chi2},
                        {"gap_after", r.gap_after.chi2},
@@ -520,7 +565,11 @@ std::string ranking_table(const Diagnosis& d) {
     std::snprintf(line, sizeof line, "%-4d %-20s %-12s %-18s %12s %8.1f %10.2f (%5.2f) %10.2f  %s\n", ++k,
                   r.effect.c_str(), r.stage.c_str(), r.parameter.c_str(), value_text(r.value).c_str(), r.score,
                   r.gap_after.chi2, r.gap_after.se, r.gap_after_predicted.chi2,
-                  r.significant ? "SIGNIFICANT" : r.explains ? "explains (not significant)" : "");
+                  r.selected       ? "SELECTED"
+                  : r.significant  ? ("significant alone, not beyond the selected (" +
+                                     format("%.1f", r.score_given_selected.value_or(0.0)) + ")").c_str()
+                  : r.explains     ? "explains (not significant)"
+                                   : "");
     out << line;
     if (!r.moved.empty()) {
       out << "       moved:";

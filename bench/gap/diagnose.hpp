@@ -4,7 +4,8 @@
 //
 // 1. Baseline: the measured lab tests run at the baseline (or a campaign's calibrated point), and
 //    the *where* comparison. The observables that count are those whose measurement has an sd (as
-//    in where.hpp); with z_i = (y_i - s_i) / sqrt(se_meas,i^2 + se_sim,i^2),
+//    in where.hpp); with z_i the normal score of t_i = (y_i - s_i) / sqrt(se_meas,i^2 + se_sim,i^2)
+//    at its Welch degrees of freedom (where.hpp),
 //      chi2 = sum z_i^2,   rms_z = sqrt(chi2 / n).
 // 2. Signatures (bench/gap/signature.hpp): each candidate effect's tests run at a few values of its
 //    parameter with the baseline's seed.
@@ -32,10 +33,20 @@
 // 6. How far: z before and after per observable, and the totals before and after with the
 //    replicate standard error of chi2 by the delta method on the simulated values' standard errors
 //    (the measurement is held fixed: this is the uncertainty from the simulations),
-//      se(chi2) = sqrt(sum_i (2 z_i se_sim,i / sigma_i)^2),   sigma_i = sqrt(se_meas,i^2 + se_sim,i^2),
+//      se(chi2) = sqrt(sum_i (2 z_i z'_i se_sim,i / sigma_i)^2),   sigma_i = sqrt(se_meas,i^2 + se_sim,i^2),
+//    z'_i = dz/dt at t_i (1 for normal t),
 //    and se(rms_z) = se(chi2) / (2 n rms_z).
-// 7. Verdict: "no significant gap" if no test is implausible in the where-part; otherwise the
-//    significant effects by name, or "no effect in the catalogue explains the gap".
+// 7. Selection beyond the best: when the gap is large, an effect that moves the same observables
+//    only a little can still score far above 10 on its own (it takes a bite out of a chi2 of
+//    thousands), though it adds nothing once the best one is in. So effects are selected forward
+//    (stepwise by AIC): the best, if significant; then, with the chosen ones' changes applied
+//    (the first's confirmed comparands, later ones' predicted, signatures added as independent
+//    shifts), each remaining effect is re-calibrated again and the one with the highest score
+//    given the selected ones joins if that score is > 10; until none does. `selected` marks them,
+//    `score_given_selected` is the score given those selected before (for an unselected effect:
+//    given all selected ones).
+// 8. Verdict: "no significant gap" if no test is implausible in the where-part; otherwise the
+//    selected effects by name, or "no effect in the catalogue explains the gap".
 //
 // Runs go under DiagnoseOptions::runs: baseline/TEST, signature/EFFECT/VALUE/TEST,
 // confirm/EFFECT/VALUE/TEST, each reused when its result.json was made with the same inputs.
@@ -64,8 +75,11 @@ struct Comparand {
   double measured = 0.0, measured_se = 0.0;
   double simulated = 0.0;
   std::optional<double> simulated_se;
+  std::optional<double> measured_dof, simulated_dof;  ///< of each se (where.hpp); nullopt: exact
   double sigma() const;  ///< sqrt(se_meas^2 + se_sim^2)
-  double z() const;      ///< (measured - simulated) / sigma
+  double t() const;      ///< (measured - simulated) / sigma
+  std::optional<double> dof() const;  ///< Welch's, of t
+  double z() const;      ///< t's normal score (where.hpp)
 };
 
 /// The counted residuals of a where-report as comparands (in its order).
@@ -113,6 +127,9 @@ struct RankedEffect {
   std::vector<ObservableShift> observables;  ///< every counted observable
   std::vector<std::string> moved;  ///< observables the effect moves, with z before -> after
   std::string note;                ///< e.g. "touches no measured test", or why the confirmation failed
+  std::vector<Comparand> after;    ///< the comparands behind gap_after
+  bool selected = false;           ///< chosen by the forward selection (method 7)
+  std::optional<double> score_given_selected;
 };
 
 /// The ranking entry of one effect from its signature (and, if given, the comparands of its
@@ -121,7 +138,9 @@ RankedEffect assess(const Signature& signature, const std::vector<Comparand>& ba
                     const std::optional<std::vector<Comparand>>& confirmed = std::nullopt);
 /// Sorts by score, highest first (ties: by name).
 void rank(std::vector<RankedEffect>& ranking);
-/// Item 7 above.
+/// Method 7 on a ranked list: marks `selected` and fills `score_given_selected`.
+void select_forward(std::vector<RankedEffect>& ranking, const std::vector<Signature>& signatures);
+/// Item 8 above.
 std::string verdict(const WhereReport& where, const std::vector<RankedEffect>& ranking);
 
 struct DiagnoseOptions {

@@ -114,8 +114,15 @@ MeasuredCurve read_curve(const config::Table& t, const ObservableSpec& spec, con
 }  // namespace
 
 std::optional<double> Measurement::standard_error() const {
+  if (se) return se;
   if (!sd) return std::nullopt;
   return *sd / std::sqrt(static_cast<double>(n.value_or(1)));
+}
+
+std::optional<double> Measurement::degrees_of_freedom() const {
+  if (se) return se_dof;
+  if (sd && n && *n >= 2) return *n - 1.0;
+  return std::nullopt;
 }
 
 const Measurement* MeasurementSet::find(const std::string& test, const std::string& observable) const {
@@ -149,7 +156,7 @@ MeasurementSet parse_measurements(const std::string& text, const std::string& so
       m.unit = spec.unit;
       m.where = o->where();
       if (o->contains("paper")) {
-        if (o->contains("mean") || o->contains("sd") || o->contains("n"))
+        if (o->contains("mean") || o->contains("sd") || o->contains("n") || o->contains("standard_error"))
           throw std::invalid_argument(o->where("paper") + ": key '" + o->path() +
                                       ".paper': expected either `paper` or mean/sd/n, not both (one source per number)");
         from_paper(m, o->string("paper"), *o);
@@ -162,6 +169,18 @@ MeasurementSet parse_measurements(const std::string& text, const std::string& so
             throw std::invalid_argument(o->where("n") + ": key '" + o->path() + ".n': expected 1 to 1000000, got " +
                                         std::to_string(n));
           m.n = static_cast<int>(n);
+        }
+        if (o->contains("standard_error")) {
+          if (m.sd || m.n)
+            throw std::invalid_argument(o->where("standard_error") + ": key '" + o->path() +
+                                        ".standard_error': expected either sd/n or standard_error, not both");
+          m.se = o->number_in("standard_error", 0.0, 1e300);
+        }
+        if (o->contains("dof")) {
+          if (!m.se)
+            throw std::invalid_argument(o->where("dof") + ": key '" + o->path() +
+                                        ".dof': expected only with standard_error (with sd, n gives n - 1)");
+          m.se_dof = o->number_in("dof", 1.0, 1e9);
         }
       }
       const std::string unit = o->string("unit", spec.unit);
@@ -203,6 +222,8 @@ std::string format_measurements(const MeasurementSet& set, const std::string& he
     out << "mean = " << shortest(m.mean) << '\n';
     if (m.sd) out << "sd = " << shortest(*m.sd) << '\n';
     if (m.n) out << "n = " << *m.n << '\n';
+    if (m.se) out << "standard_error = " << shortest(*m.se) << '\n';
+    if (m.se_dof) out << "dof = " << shortest(*m.se_dof) << '\n';
     out << "unit = " << quoted(m.unit) << '\n';
     if (!m.source.empty()) out << "source = " << quoted(m.source) << '\n';
   }

@@ -10,9 +10,15 @@
 //   [repose.angle]                         # [TEST.OBSERVABLE], both from the catalogue
 //   mean = 26.45                           # required (or `paper`)
 //   sd = 0.57                              # optional: sd of one physical repeat, same unit
-//   n = 20                                 # optional: repeats behind the mean (needs sd to be useful)
+//   n = 20                                 # optional: repeats behind the mean (needs sd to be useful);
+//                                          # the se sd/sqrt(n) then has n - 1 degrees of freedom
 //   unit = "deg"                           # optional; if given it must be the catalogue's unit
 //   source = "Liu et al., 2.4.1"           # optional, free text
+//
+//   [rolling.rolling_friction]             # a fitted quantity: its fit's standard error instead
+//   mean = 0.16                            # of sd/n, and (optional) the degrees of freedom of that
+//   standard_error = 0.004                 # se (n - 2 for a straight line through n points)
+//   dof = 14
 //
 //   [incline.static_friction]
 //   paper = "stalk_steel_static_friction"  # instead of mean/sd/n: that entry of the paper's
@@ -38,9 +44,14 @@ struct Measurement {
   std::optional<int> n;      ///< repeats behind the mean
   std::string source;        ///< free text (citation)
   std::string where;         ///< FILE:LINE of its table, for messages
-  /// The uncertainty of the mean, sd / sqrt(n) (sd alone when n is not given: one repeat);
-  /// nullopt without an sd.
+  std::optional<double> se;  ///< `standard_error` given directly (a fitted quantity), instead of sd / sqrt(n)
+  std::optional<double> se_dof;  ///< `dof` given with it
+  /// The uncertainty of the mean: `standard_error` if given, else sd / sqrt(n) (sd alone when n
+  /// is not given: one repeat); nullopt without either.
   std::optional<double> standard_error() const;
+  /// Degrees of freedom of standard_error(): `dof` if given, n - 1 for sd over n >= 2 repeats;
+  /// nullopt when unknown (the se is then taken as exact, as for an sd from elsewhere).
+  std::optional<double> degrees_of_freedom() const;
 };
 
 /// A measured curve (a CSV of x, y and optionally the sd of y).

@@ -35,6 +35,7 @@ std::optional<SimulatedValue> of_samples(const std::vector<double>& v, const std
     for (double x : v) ss += (x - out.value) * (x - out.value);
     out.sd = std::sqrt(ss / static_cast<double>(v.size() - 1));
     out.standard_error = *out.sd / std::sqrt(static_cast<double>(v.size()));
+    out.dof = static_cast<double>(v.size() - 1);
   }
   return out;
 }
@@ -52,8 +53,18 @@ std::optional<SimulatedValue> fit_value(const json& r, const char* key, const ch
   out.value = (*fit)[key].get<double>();
   if (se_key && fit->contains(se_key) && (*fit)[se_key].is_number()) out.standard_error = (*fit)[se_key].get<double>();
   out.n = fit->contains("n") ? (*fit)["n"].get<int>() : 0;
+  if (out.standard_error && out.n > 2) out.dof = out.n - 2;
   out.source = std::string("details.fit.") + key;
   return out;
+}
+
+// The rolling test's mu_r: the pooled fit's slope with its regression standard error (n - 2
+// degrees of freedom over all rolls, each a new particle), rather than the spread of the
+// per-repeat slopes, which at 2 repeats has one degree of freedom. The headline mean is the same
+// number when every roll reached the bottom; if the fit is absent, the headline summary.
+std::optional<SimulatedValue> rolling_slope(const json& r) {
+  if (auto v = fit_value(r, "slope", "slope_standard_error"); v && v->dof) return v;
+  return headline(r);
 }
 
 // One view's angle (or one side of it) over the repeats of a repose run: details.repeats[k].views[i]
@@ -146,8 +157,8 @@ std::vector<ObservableSpec> make_catalogue() {
        [](const json& r) { return summary_at(r, {"details", "slip_angle_deg"}, "details.slip_angle_deg"); }, ""});
   // 2.3.5 rolling
   add({"rolling", "rolling_friction", "1",
-       "stalk-steel rolling friction mu_r: the slope of C_f against cot(theta), eq. (9) (2.3.5)", true, false, headline,
-       ""});
+       "stalk-steel rolling friction mu_r: the slope of C_f against cot(theta), eq. (9) (2.3.5)", true, false,
+       rolling_slope, ""});
   add({"rolling", "intercept", "1", "intercept of the C_f - cot(theta) line of eq. (9) (0 for the paper's model)",
        false, false, [](const json& r) { return fit_value(r, "intercept", "intercept_standard_error"); }, ""});
   add({"rolling", "linearity", "1", "R^2 of the C_f - cot(theta) line of eq. (9)", false, false,
@@ -190,6 +201,7 @@ std::optional<SimulatedValue> from_summary(const json& s, const std::string& sou
     out.standard_error = s["standard_error"].get<double>();
   else if (out.sd && out.n > 0)
     out.standard_error = *out.sd / std::sqrt(static_cast<double>(out.n));
+  if (out.standard_error && out.sd && out.n > 1) out.dof = out.n - 1;
   out.source = source;
   return out;
 }

@@ -23,6 +23,9 @@ struct SimulatedValue {
   std::optional<double> sd;              ///< spread of one repeat, where repeats exist
   std::optional<double> standard_error;  ///< of `value`
   int n = 0;                             ///< repeats (or fitted points) behind `value`
+  /// Degrees of freedom of `standard_error`: n - 1 over repeats, n - 2 for a straight-line fit's
+  /// coefficient; absent when unknown (where.hpp then treats the se as exact).
+  std::optional<double> dof;
   std::string source;                    ///< where in result.json, e.g. "details.fit.intercept"
 };
 

@@ -39,15 +39,29 @@ SynthResult synthesise(const SynthOptions& o) {
         continue;
       }
       const auto& v = *s.value;
-      const double sigma = v.sd ? *v.sd : o.relative_sd * std::abs(v.value);
       Measurement m;
       m.test = test;
       m.observable = s.spec->name;
       m.unit = s.spec->unit;
-      m.mean = v.value + std::normal_distribution<double>(0.0, 1.0)(noise) * sigma / std::sqrt(double(o.repeats));
-      m.sd = sigma;
-      m.n = o.repeats;
       m.source = "synthetic";
+      if (v.sd && v.n >= 2) {
+        // (a) The case's own repeats are the physical repeats: their mean already carries the
+        // sampling noise of n of them.
+        m.mean = v.value;
+        m.sd = *v.sd;
+        m.n = v.n;
+      } else if (v.standard_error) {
+        // (b) A fitted quantity: the fit's value with its own standard error and dof.
+        m.mean = v.value;
+        m.se = *v.standard_error;
+        m.se_dof = v.dof;
+      } else {
+        // (c) No spread to take over: drawn noise of relative_sd over `repeats`.
+        const double sigma = o.relative_sd * std::abs(v.value);
+        m.mean = v.value + std::normal_distribution<double>(0.0, 1.0)(noise) * sigma / std::sqrt(double(o.repeats));
+        m.sd = sigma;
+        m.n = o.repeats;
+      }
       out.measurements.measurements.push_back(std::move(m));
     }
   }
@@ -60,8 +74,9 @@ std::string synth_header(const SynthOptions& o, const SynthResult& r) {
     << "bench/gap/measurements.hpp. The effects switched on are withheld from this file.\n"
     << "Simulations: seed " << o.seed << (o.quick ? ", --quick fidelity" : ", default fidelity") << ", tests:";
   for (const auto& [test, result] : r.results) h << ' ' << test;
-  h << ".\nNoise: each observable's sd is the simulation's replicate sd where it has one, else " << o.relative_sd
-    << " x |value|;\nthe mean is the simulated value plus N(0, sd^2 / n), n = " << o.repeats << ".\n";
+  h << ".\nNoise: an observable with simulated repeats is their mean, sd and n (each simulated repeat one\n"
+    << "physical repeat); a fitted one is the fit's value and standard error; one without spread is the\n"
+    << "simulated value plus N(0, sd^2 / n), sd = " << o.relative_sd << " x |value|, n = " << o.repeats << ".\n";
   if (!r.missing.empty()) {
     h << "Observables the virtual tests do not give (so not here):\n";
     for (const auto& m : r.missing) h << "  " << m << '\n';

@@ -4,17 +4,22 @@
 // measurement noise, and the result is a measurement file that does not name the effects, so a
 // diagnosis can be checked blind.
 //
-// Noise model, per observable with a simulated value v (sd s over the simulation's repeats where it
-// has two or more, else none):
-//   sd of one synthetic physical repeat   sigma = s                      if the run gives s,
-//                                         sigma = relative_sd |v|        otherwise;
-//   written mean                          v + N(0, sigma^2 / n),  n = `repeats` physical repeats;
-//   written sd, n                         sigma, n.
-// So the physical scatter is the model's own, and each mean carries the standard error a campaign of
-// n repeats would have. relative_sd defaults to 0.03: the paper's repose sd over its mean, 0.57 /
-// 26.45 = 2.2 % (Liu et al., cotton stalk DEM calibration, open access, section 2.4.1), rounded up;
-// n defaults to its 20 repeats. The noise stream is seeded from the seed and independent of the
-// simulations' streams.
+// Noise model, per observable with a simulated value v of the case (the tests run with the effect
+// on, at their own seed):
+//   (a) v is a mean over n >= 2 simulated repeats with sd s: the file holds mean v, sd s, n. Each
+//       simulated repeat stands for one physical repeat, so the mean already carries the sampling
+//       noise of n repeats and its standard error s / sqrt(n) (n - 1 degrees of freedom) is the
+//       truth about it. Adding drawn noise on top while claiming sd / sqrt(20), as an earlier
+//       version did, made no-effect controls read rms z 2 (restitution -3.9 at 3 drops).
+//   (b) v is a fitted quantity with a standard error (the rolling slope of eq. 9): mean v,
+//       standard_error and dof of the fit.
+//   (c) v has no spread (one repeat, or R^2 of a fit): mean v + N(0, sigma^2 / n), sigma =
+//       relative_sd |v|, n = `repeats`, written as sd sigma and n. relative_sd defaults to 0.03:
+//       the paper's repose sd over its mean, 0.57 / 26.45 = 2.2 % (Liu et al., cotton stalk DEM
+//       calibration, open access, section 2.4.1), rounded up; n defaults to its 20 repeats. The
+//       simulated value's own error is unknown here, so this is the one case where the file's
+//       uncertainty is a claim rather than a measurement.
+// The noise stream of (c) is seeded from the seed and independent of the simulations' streams.
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -35,8 +40,8 @@ struct SynthOptions {
   std::uint64_t seed = 1;          ///< simulations and noise
   bool quick = false;
   int threads = 1;
-  int repeats = 20;                ///< n of each synthetic measurement
-  double relative_sd = 0.03;       ///< sigma / |v| where the simulation gives no spread
+  int repeats = 20;                ///< n of a synthetic measurement without simulated spread, (c)
+  double relative_sd = 0.03;       ///< sigma / |v| where the simulation gives no spread, (c)
   std::filesystem::path runs;      ///< where the lab tests write (they name the effect's keys)
   bool show_progress = false;
 };

@@ -345,15 +345,28 @@ ValidationScores score_validation(const std::vector<CaseOutcome>& outcomes, cons
     }
     ++s.effect_cases;
     ++s.confusion[c.effect][a];
-    if (a == c.effect) ++s.top1_hits;
+    const bool detectable = !o.implausible_tests.empty();
+    bool top2 = false;
     const auto sig = o.significant();
-    for (std::size_t i = 0; i < sig.size() && i < 2; ++i)
-      if (sig[i] == c.effect) ++s.top2_hits;
+    for (std::size_t i = 0; i < sig.size() && i < 2; ++i) top2 = top2 || sig[i] == c.effect;
+    s.top1_hits += a == c.effect;
+    s.top2_hits += top2;
+    if (detectable) {
+      ++s.detectable_cases;
+      s.detectable_top1_hits += a == c.effect;
+      s.detectable_top2_hits += top2;
+    } else {
+      s.undetectable_answered += a != "none";
+    }
     removed.push_back(o.gap_removed());
   }
   if (s.effect_cases > 0) {
     s.top1 = double(s.top1_hits) / s.effect_cases;
     s.top2 = double(s.top2_hits) / s.effect_cases;
+  }
+  if (s.detectable_cases > 0) {
+    s.detectable_top1 = double(s.detectable_top1_hits) / s.detectable_cases;
+    s.detectable_top2 = double(s.detectable_top2_hits) / s.detectable_cases;
   }
   s.gap_removed_n = static_cast<int>(removed.size());
   s.gap_removed_median = median(removed);
@@ -383,6 +396,14 @@ nlohmann::json validation_json(const std::vector<CaseOutcome>& outcomes, const V
           {"confusion", {{"rows", s.rows}, {"columns", s.columns}, {"counts", counts}}},
           {"false_alarms", s.false_alarms},
           {"gap_removed", {{"median", s.gap_removed_median}, {"mean", s.gap_removed_mean}, {"n", s.gap_removed_n}}},
+          {"detectable",
+           {{"cases", s.detectable_cases},
+            {"top1", s.detectable_top1},
+            {"top2", s.detectable_top2},
+            {"top1_hits", s.detectable_top1_hits},
+            {"top2_hits", s.detectable_top2_hits},
+            {"undetectable_answered", s.undetectable_answered},
+            {"rule", "detectable = the where-part finds some test implausible (max |z| > 3)"}}},
           {"counts",
            {{"effect_cases", s.effect_cases},
             {"controls", s.controls},
@@ -433,6 +454,11 @@ std::string validation_summary(const std::vector<CaseOutcome>& outcomes, const V
       << "effect cases " << s.effect_cases << ", controls " << s.controls << '\n'
       << "top-1 " << format("%.3f", s.top1) << " (" << s.top1_hits << "/" << s.effect_cases << "), top-2 "
       << format("%.3f", s.top2) << " (" << s.top2_hits << "/" << s.effect_cases << ")\n"
+      << "detectable cases (some test implausible) " << s.detectable_cases << ": top-1 "
+      << format("%.3f", s.detectable_top1) << " (" << s.detectable_top1_hits << "/" << s.detectable_cases << "), top-2 "
+      << format("%.3f", s.detectable_top2) << " (" << s.detectable_top2_hits << "/" << s.detectable_cases << ")\n"
+      << "undetectable cases answered with an effect " << s.undetectable_answered << "/"
+      << s.effect_cases - s.detectable_cases << '\n'
       << "false alarms on controls " << s.false_alarms << "/" << s.controls << '\n'
       << "gap removed by the answer (effect cases): median " << format("%.3f", s.gap_removed_median) << ", mean "
       << format("%.3f", s.gap_removed_mean) << '\n'
@@ -451,12 +477,17 @@ std::string validation_summary(const std::vector<CaseOutcome>& outcomes, const V
     for (const auto& c : s.columns) out << format("%5.0f", s.confusion.at(r).at(c));
     out << '\n';
   }
-  out << "\ncases (answer, score, chi2 before -> after, removed, wall time)\n";
+  out << "\ncases (answer, score, chi2 before -> after, removed, wall time; undet = no test implausible, so\n"
+         "the effect cannot be named from these data: 'none' is right there, UNDET an answer anyway)\n";
   for (const auto& o : outcomes) {
     const auto& c = o.validation_case;
     const std::string a = o.answer();
-    out << (c.control() ? (a == "none" ? "  ok   " : "  ALARM") : (a == c.effect ? "  hit  " : "  miss ")) << ' '
-        << c.id << ": " << a;
+    const bool undetectable = !c.control() && o.implausible_tests.empty();
+    out << (c.control() ? (a == "none" ? "  ok   " : "  ALARM")
+            : a == c.effect ? "  hit  "
+            : undetectable  ? (a == "none" ? "  undet" : "  UNDET")
+                            : "  miss ")
+        << ' ' << c.id << ": " << a;
     if (!o.ranking.empty()) out << " (top " << o.ranking.front().effect << format(" %.1f", o.ranking.front().score) << ")";
     out << ", chi2 " << format("%.1f", o.chi2_before) << " -> " << format("%.1f", o.chi2_after()) << ", "
         << format("%.0f %%", 100.0 * o.gap_removed()) << ", " << format("%.0f s", o.seconds);

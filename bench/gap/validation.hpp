@@ -29,7 +29,11 @@
 // diagnose.hpp), else "none" ("no effect explains it"). Scores over the effect cases:
 //   top-1 = share of cases whose answer is the hidden effect,
 //   top-2 = share whose hidden effect is among the first two ranked effects that are significant,
-// a confusion matrix (rows: hidden effect, and "control"; columns: the answer, with "none"), false
+// and the same two over the *detectable* cases only, those where the where-part finds some test
+// implausible: a hidden effect that moves no observable past the noise (rolling_model = epsd in
+// the plate tests: steady rolling saturates the EPSD spring at the CDT torque) cannot be named from
+// these data, and "none" is then the right answer, not a miss of the diagnosis; both are reported.
+// A confusion matrix (rows: hidden effect, and "control"; columns: the answer, with "none"), false
 // alarms (controls whose answer is not "none"), and per case the gap removed by the answer,
 //   removed = (chi2_before - chi2_after) / chi2_before   (0 when the answer is "none"),
 // with chi2_after the confirming run's where there is one (diagnose.hpp step 4).
@@ -121,6 +125,9 @@ struct ValidationScores {
   int effect_cases = 0, controls = 0;
   int top1_hits = 0, top2_hits = 0, false_alarms = 0;
   double top1 = 0.0, top2 = 0.0;  ///< shares of effect cases (0 when there are none)
+  int detectable_cases = 0, detectable_top1_hits = 0, detectable_top2_hits = 0;
+  double detectable_top1 = 0.0, detectable_top2 = 0.0;  ///< shares of the detectable effect cases
+  int undetectable_answered = 0;  ///< undetectable effect cases answered with an effect, not none
   std::vector<std::string> rows;     ///< hidden effects in case order, then "control"
   std::vector<std::string> columns;  ///< candidates in catalogue order, then "none"
   std::map<std::string, std::map<std::string, int>> confusion;  ///< rows x columns, every cell present

@@ -36,7 +36,7 @@ TEST_CASE("gap effects --json lists each effect's name, stage, parameter, neutra
     CHECK(e["stage"] == "contact");
     CHECK(e["parameter"] == "surface_energy");
     CHECK(e["neutral"] == 0.0);
-    CHECK(e["range"] == nlohmann::json::array({0.0, 0.5}));
+    CHECK(e["range"] == nlohmann::json::array({0.0, 0.015}));
     CHECK(e["tests"] == nlohmann::json::array({"rolling", "incline", "repose"}));
   }
   CHECK(found);
@@ -60,21 +60,25 @@ TEST_CASE("gap synth writes a measurement file that does not name its effect, an
   const auto set = gap::read_measurements(hidden);
   const auto* mu = set.find("incline", "static_friction");
   REQUIRE(mu);
-  CHECK(mu->n == 20);
+  // Observables with simulated repeats are written as those repeats (each one physical repeat).
+  REQUIRE(mu->n);
+  CHECK(*mu->n >= 2);
   CHECK(mu->sd);
+  CHECK(mu->degrees_of_freedom() == Approx(*mu->n - 1.0));
   CHECK(set.find("incline", "slip_angle"));
 
   const auto control = folder.path / "control.toml";
   REQUIRE(run_calbench("gap synth --tests incline --quick --seed 2 --out \"" + control.string() + "\"").status == 0);
   // Same seed, same simulation: only the hidden effect separates the two files.
   CHECK(gap::read_measurements(control).find("incline", "static_friction")->mean != mu->mean);
-  const auto d = run_calbench("gap diagnose \"" + control.string() + "\" --quick --seed 2 --effects none --json");
+  // Diagnosed at another seed: the control is then another sample of the baseline model itself.
+  const auto d = run_calbench("gap diagnose \"" + control.string() + "\" --quick --seed 3 --effects none --json");
   INFO(d.err);
   REQUIRE(d.status == 0);
   const auto j = nlohmann::json::parse(d.out);
   REQUIRE(j["where"].size() == 1);
   CHECK(j["where"][0]["test"] == "incline");
-  CHECK(j["where"][0]["implausible"] == false);  // the control: noise of sd/sqrt(20) against its own model
+  CHECK(j["where"][0]["implausible"] == false);  // the control: one seed's repeats against another's
   CHECK(j["ranking"].empty());  // --effects none: the where-part only (ranking: test_gap_diagnose_cli.cpp)
 }
 
@@ -83,7 +87,7 @@ TEST_CASE("gap diagnose compares the paper's measurements with given results and
   TemporaryFolder folder;
   std::filesystem::create_directories(folder.path / "repose");
   std::ofstream(folder.path / "repose" / "result.json")
-      << R"({"test": "repose", "mean": 30.0, "sd": 1.0, "n": 2, "standard_error": 0.7071067811865476})";
+      << R"({"test": "repose", "mean": 30.0, "sd": 1.0, "n": 5})";
   const auto r = run_calbench("gap diagnose paper --effects none --results \"" + folder.path.string() + "\"");
   INFO(r.err);
   REQUIRE(r.status == 0);

@@ -171,6 +171,8 @@ TEST_CASE("An effect whose signature matches the residual pattern ranks first an
   CHECK(ranking[2].effect == "moisture_cohesion");
   CHECK(ranking[2].score == Approx(-2.0));  // best left at neutral: nothing gained, one parameter paid
   CHECK_FALSE(ranking[2].explains);
+  select_forward(ranking, {decoy, rolling, tilt});
+  CHECK(ranking[0].selected);
   CHECK_THAT(verdict(where_with(12.0), ranking), Contains("tilt_rate") && Contains("explains the gap"));
 }
 
@@ -249,4 +251,51 @@ TEST_CASE("A signature's change is added to the baseline, so a baseline from oth
   const auto at_end = predict(s, baseline, 4.0);
   CHECK(at_end[0].simulated == Approx(28.0));
   CHECK(predict(s, baseline, 1.0)[0].simulated == Approx(26.0));
+}
+
+TEST_CASE("Forward selection keeps an effect only if it still helps once the better ones are in", "[unit]") {
+  // A large incline gap that tilt_rate x2.5 explains, a decoy that moves the same observables
+  // less well (significant alone on a gap this large), and a rolling gap that only moisture explains.
+  const double k = 2.5;
+  const std::vector<Comparand> baseline{comparand("incline", "static_friction", 0.62 + 0.04 * (k - 1), 0.005, 0.62, 0.004),
+                                        comparand("incline", "slip_angle", 31.8 + 1.2 * (k - 1), 0.15, 31.8, 0.1),
+                                        comparand("rolling", "rolling_friction", 0.1105 + 0.03, 0.004, 0.1105, 0.003)};
+  const auto tilt = linear_signature("tilt_rate", "incline", number_parameter("tilt_rate_factor", 1.0, 0.25, 4.0),
+                                     {"static_friction", "slip_angle"}, {0.62, 31.8}, {0.04, 1.2},
+                                     {1.0, 0.25, 0.63, 1.587, 4.0}, 0.004);
+  const auto decoy = linear_signature("size_distribution", "incline", number_parameter("size_min_factor", 0.5, 0.3, 1.0),
+                                      {"static_friction", "slip_angle"}, {0.62, 31.8}, {0.2, -3.0},
+                                      {0.5, 0.3, 0.73, 1.0}, 0.004);
+  const auto wet = linear_signature("moisture_cohesion", "rolling", number_parameter("surface_energy", 0.0, 0.0, 0.5),
+                                    {"rolling_friction"}, {0.1105}, {0.3}, {0.0, 0.1667, 0.5}, 0.003);
+  const std::vector<Signature> signatures{decoy, wet, tilt};
+  std::vector<RankedEffect> ranking;
+  for (const auto& s : signatures) ranking.push_back(assess(s, baseline));
+  rank(ranking);
+  select_forward(ranking, signatures);
+  REQUIRE(ranking.front().effect == "tilt_rate");
+  auto find = [&](const std::string& name) -> const RankedEffect& {
+    for (const auto& r : ranking)
+      if (r.effect == name) return r;
+    FAIL("no " << name);
+    return ranking.front();
+  };
+  const auto& decoy_r = find("size_distribution");
+  const auto& wet_r = find("moisture_cohesion");
+  CHECK(find("tilt_rate").selected);
+  CHECK(*find("tilt_rate").score_given_selected == find("tilt_rate").score);
+  CHECK(decoy_r.significant);  // alone it takes a bite out of the incline gap...
+  CHECK_FALSE(decoy_r.selected);  // ...but adds nothing beyond tilt_rate
+  REQUIRE(decoy_r.score_given_selected);
+  CHECK(*decoy_r.score_given_selected < significant_score);
+  CHECK(wet_r.selected);  // the rolling gap is its own: it stays significant given tilt_rate
+  CHECK(*wet_r.score_given_selected > significant_score);
+  const std::string v = verdict(where_with(40.0), ranking);
+  CHECK_THAT(v, Contains("tilt_rate") && Contains("with it, also moisture_cohesion") &&
+                    Contains("significant alone but not beyond the selected: size_distribution"));
+
+  // Nothing significant at the top: nothing is selected.
+  std::vector<RankedEffect> flat{assess(wet, {comparand("rolling", "rolling_friction", 0.1105, 0.004, 0.1105, 0.003)})};
+  select_forward(flat, signatures);
+  CHECK_FALSE(flat.front().selected);
 }

@@ -163,7 +163,7 @@ TEST_CASE("At its neutral value an effect sets each key to the value the baselin
 TEST_CASE("Effect values are checked against their parameter, errors naming effect and value", "[unit]") {
   CHECK_THROWS_WITH(gap::parse_effect_assignment("moisture_cohesio=0.1"), Contains("did you mean 'moisture_cohesion'"));
   CHECK_THROWS_WITH(gap::parse_effect_assignment("moisture_cohesion=5"),
-                    Contains("moisture_cohesion") && Contains("[0, 0.5]") && Contains("got 5"));
+                    Contains("moisture_cohesion") && Contains("[0, 0.015]") && Contains("got 5"));
   CHECK_THROWS_WITH(gap::parse_effect_assignment("moisture_cohesion=wet"), Contains("expected a number"));
   CHECK_THROWS_WITH(gap::parse_effect_assignment("rolling_model=edem"), Contains("one of cdt, epsd"));
   CHECK_THROWS_WITH(gap::parse_effect_assignment("rolling_model"), Contains("NAME=VALUE"));
@@ -236,7 +236,7 @@ json run_cheap_repose(std::vector<std::string> sets, const std::string& label) {
 
 // Away from neutral, on the cheap pile: each must move the angle, else its neutral run proves nothing.
 const std::map<std::string, std::string> strong_on_repose{
-    {"moisture_cohesion", "0.3"}, {"size_distribution", "0.95"}, {"image_threshold", "64"},
+    {"moisture_cohesion", "0.0075"}, {"size_distribution", "0.95"}, {"image_threshold", "64"},
     {"camera_tilt", "8"},         {"fill_height", "2.4"},        {"lift_speed", "4"},
     {"substrate", "none"},        {"fit_band", "0.1"},           {"rolling_model", "epsd"},
     {"shape_level", "1"},         {"aspect_ratio", "2"}};

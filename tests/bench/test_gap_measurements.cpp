@@ -71,6 +71,31 @@ TEST_CASE("A measurement file is read strictly, errors naming the file line and 
              Contains("m.toml:2") && Contains("did you mean 'repose_angle'"));
   CHECK_THAT(error_of("[incline.static_friction]\npaper = \"repose_angle\"\n"), Contains("is in 'deg'"));
   CHECK_THAT(error_of("material = \"x\"\n"), Contains("no measurement"));
+  CHECK_THAT(error_of("[rolling.rolling_friction]\nmean = 0.1\nsd = 0.01\nstandard_error = 0.001\n"),
+             Contains("m.toml:4") && Contains("rolling.rolling_friction.standard_error") && Contains("not both"));
+  CHECK_THAT(error_of("[rolling.rolling_friction]\nmean = 0.1\nsd = 0.01\nn = 4\ndof = 3\n"),
+             Contains("m.toml:5") && Contains("rolling.rolling_friction.dof") && Contains("only with standard_error"));
+  CHECK_THAT(error_of("[rolling.rolling_friction]\nmean = 0.1\nstandard_error = 0.001\ndof = 0.5\n"),
+             Contains("rolling.rolling_friction.dof"));
+}
+
+TEST_CASE("A fitted quantity's standard error and dof are read as given; sd over n repeats has n - 1 dof", "[unit]") {
+  const auto set = parse(
+      "[rolling.rolling_friction]\nmean = 0.11\nstandard_error = 0.002\ndof = 14\n"
+      "[rolling.intercept]\nmean = 0.3\nstandard_error = 0.01\n"
+      "[incline.static_friction]\nmean = 0.62\nsd = 0.03\nn = 10\n"
+      "[incline.slip_angle]\nmean = 32.0\nsd = 1.0\n");
+  CHECK(*set.find("rolling", "rolling_friction")->standard_error() == 0.002);
+  CHECK(*set.find("rolling", "rolling_friction")->degrees_of_freedom() == 14.0);
+  CHECK(*set.find("rolling", "intercept")->standard_error() == 0.01);
+  CHECK(!set.find("rolling", "intercept")->degrees_of_freedom());  // unknown: taken as exact
+  CHECK(*set.find("incline", "static_friction")->standard_error() == Approx(0.03 / std::sqrt(10.0)));
+  CHECK(*set.find("incline", "static_friction")->degrees_of_freedom() == 9.0);
+  CHECK(!set.find("incline", "slip_angle")->degrees_of_freedom());  // sd from elsewhere, no n
+  const auto back = parse(gap::format_measurements(set, ""));
+  CHECK(back.find("rolling", "rolling_friction")->se == 0.002);
+  CHECK(back.find("rolling", "rolling_friction")->se_dof == 14.0);
+  CHECK(!back.find("rolling", "intercept")->se_dof);
 }
 
 TEST_CASE("A written measurement file reads back to the same numbers exactly", "[unit]") {
@@ -150,14 +175,27 @@ TEST_CASE("Observables are read from a lab test's result.json, and the ones it l
   CHECK(*by_name.at("intercept").value->standard_error == 0.01);
   CHECK(by_name.at("linearity").value->value == 0.9);
   CHECK(!by_name.at("linearity").value->standard_error);
-  CHECK(!by_name.at("rolling_friction").value->standard_error);  // one repeat
+  CHECK(!by_name.at("rolling_friction").value->standard_error);  // one repeat, no fitted slope
+  CHECK(*by_name.at("intercept").value->dof == 14.0);              // a line through 16 points
+
+  // With the fitted slope, mu_r is the pooled fit's slope with its regression se (n - 2 dof),
+  // not the repeats' spread.
+  nlohmann::json fitted = rolling;
+  fitted["n"] = 2;
+  fitted["sd"] = 1e-5;
+  fitted["details"]["fit"]["slope"] = 0.21;
+  fitted["details"]["fit"]["slope_standard_error"] = 0.003;
+  for (const auto& o : gap::simulated_observables(fitted)) by_name[o.spec->name] = o;
+  CHECK(by_name.at("rolling_friction").value->value == 0.21);
+  CHECK(*by_name.at("rolling_friction").value->standard_error == 0.003);
+  CHECK(*by_name.at("rolling_friction").value->dof == 14.0);
 }
 
 TEST_CASE("Standardised residuals combine both standard errors, and a test is implausible past 3", "[unit]") {
   const auto measured = parse(
       "[repose.angle]\nmean = 26.0\nsd = 2.0\nn = 4\n"          // se 1
       "[repose.angle_x]\nmean = 40.0\n"                         // no sd: simulation's only
-      "[incline.static_friction]\nmean = 0.70\nsd = 0.04\nn = 4\n"
+      "[incline.static_friction]\nmean = 0.70\nsd = 0.4\nn = 400\n"
       "[compression.youngs_modulus]\nmean = 4.34e9\n");
   const nlohmann::json repose = {{"test", "repose"}, {"mean", 30.0}, {"standard_error", std::sqrt(3.0)},
                                  {"n", 2}, {"sd", std::sqrt(6.0)},
@@ -168,17 +206,26 @@ TEST_CASE("Standardised residuals combine both standard errors, and a test is im
   REQUIRE(report.tests.size() == 2);
   const auto& in = report.tests[0];  // catalogue order: incline before repose
   REQUIRE(in.test == "incline");
-  CHECK(*in.residuals[0].z == Approx((0.70 - 0.62) / 0.02));
+  // t over the measurement's se alone (the simulation's is 0, with 2 dof), nu its n - 1; z its normal score.
+  CHECK(*in.residuals[0].t == Approx((0.70 - 0.62) / 0.02));
+  CHECK(*in.residuals[0].dof == Approx(399.0));
+  CHECK(*in.residuals[0].z == Approx(gap::normal_score(4.0, 399.0)));
+  CHECK(*in.residuals[0].z < 4.0);
   CHECK(in.implausible());
   const auto& re = report.tests[1];
   REQUIRE(re.residuals.size() == 2);
-  CHECK(*re.residuals[0].z == Approx(-4.0 / 2.0));  // sqrt(1 + 3) = 2
-  CHECK(*re.residuals[1].z == Approx((40.0 - 32.0) / 1.0));  // angle_x: se of 31, 33 is 1
+  CHECK(*re.residuals[0].t == Approx(-4.0 / 2.0));  // sqrt(1 + 3) = 2
+  // Welch: se^2 1 (dof 3) and 3 (dof 1): (1 + 3)^2 / (1/3 + 9/1).
+  CHECK(*re.residuals[0].dof == Approx(16.0 / (1.0 / 3.0 + 9.0)));
+  CHECK(*re.residuals[0].z == Approx(gap::normal_score(-2.0, 16.0 / (1.0 / 3.0 + 9.0))));
+  CHECK(*re.residuals[1].t == Approx((40.0 - 32.0) / 1.0));  // angle_x: se of 31, 33 is 1, one dof
+  // One degree of freedom is Cauchy: P(T > 8) = 1/2 - atan(8)/pi = 0.0396, whose normal score is 1.755.
+  CHECK(*re.residuals[1].z == Approx(1.7549).margin(1e-3));
   // No sd in the measurement: an upper bound on |z|, left out of the implausibility.
   CHECK_THAT(re.residuals[1].note, Contains("measurement has no sd"));
   CHECK(re.residuals[0].counted);
   CHECK(!re.residuals[1].counted);
-  CHECK(*re.implausibility == Approx(2.0));
+  CHECK(*re.implausibility == Approx(std::abs(*re.residuals[0].z)));
   CHECK(re.worst == "angle");
   CHECK(!re.implausible());
   REQUIRE(report.missing.size() == 1);
@@ -191,5 +238,33 @@ TEST_CASE("Standardised residuals combine both standard errors, and a test is im
   CHECK(j["where"][1]["residuals"][1]["counted"] == false);
   CHECK(j["cutoff"] == 3.0);
   CHECK(!j.contains("ranking"));
-  CHECK_THAT(gap::where_table(report), Contains("IMPLAUSIBLE (worst: static_friction)") && Contains("+8.00*"));
+  CHECK_THAT(gap::where_table(report), Contains("IMPLAUSIBLE (worst: static_friction)") && Contains("+1.76*") && Contains("dof"));
+}
+
+TEST_CASE("A residual's normal score matches Student's t tables, and Welch's degrees of freedom combine two ses",
+          "[statistics]") {
+  // Two-sided 95 % points of Student's t (any table): their normal score is 1.960.
+  CHECK(gap::normal_score(4.303, 2.0) == Approx(1.960).margin(1e-3));
+  CHECK(gap::normal_score(2.776, 4.0) == Approx(1.960).margin(1e-3));
+  CHECK(gap::normal_score(-2.776, 4.0) == Approx(-1.960).margin(1e-3));
+  CHECK(gap::normal_score(2.086, 20.0) == Approx(1.960).margin(1e-3));
+  // 99.9 % one-sided at 10 dof: t = 4.144, z = 3.090.
+  CHECK(gap::normal_score(4.144, 10.0) == Approx(3.090).margin(2e-3));
+  CHECK(gap::normal_score(3.0, std::nullopt) == 3.0);
+  CHECK(gap::normal_score(0.0, 3.0) == 0.0);
+  // Far in the tail (the t distribution's tail underflows): finite, growing, below t.
+  const double far = gap::normal_score(1e200, 2.0), farther = gap::normal_score(1e250, 2.0);
+  CHECK(std::isfinite(far));
+  CHECK(farther > far);
+  CHECK(far > 38.0);
+  // The slope dz/dt, against a finite difference.
+  for (double t : {0.5, 3.0, 40.0}) {
+    const double h = 1e-5 * t;
+    CHECK(gap::normal_score_slope(t, 3.0) ==
+          Approx((gap::normal_score(t + h, 3.0) - gap::normal_score(t - h, 3.0)) / (2 * h)).epsilon(1e-4));
+  }
+  CHECK(gap::welch_dof(1.0, 3.0, 0.0, std::nullopt) == Approx(3.0));
+  CHECK(gap::welch_dof(1.0, 9.0, 1.0, 9.0) == Approx(18.0));
+  CHECK(!gap::welch_dof(0.5, std::nullopt, 1.0, std::nullopt));
+  CHECK(gap::welch_dof(1.0, std::nullopt, 1.0, 4.0) == Approx(16.0));  // (1 + 1)^2 / (0 + 1/4)
 }

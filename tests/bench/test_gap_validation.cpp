@@ -180,7 +180,7 @@ TEST_CASE("The plan moves numbers half and fully towards the farther end (in log
   CHECK(values("tilt_rate") == std::vector<std::string>{"half:2.0", "full:4.0"});  // [0.25, 4]: a tie in log, upper
   CHECK(values("camera_axis_offset") == std::vector<std::string>{"half:25.0", "full:50.0"});
   CHECK(values("size_distribution") == std::vector<std::string>{"half:0.75", "full:1.0"});  // 0.5 in [0.3, 1]
-  CHECK(values("moisture_cohesion") == std::vector<std::string>{"half:0.25", "full:0.5"});
+  CHECK(values("moisture_cohesion") == std::vector<std::string>{"half:0.0075", "full:0.015"});
   const auto drop = values("drop_height");
   REQUIRE(drop.size() == 2);
   CHECK(drop[0].rfind("half:1.414213562373", 0) == 0);  // sqrt 2, between the signature probes 2^(1/3) and 2

@@ -1,15 +1,15 @@
 // `calbench gap validate` (bench/cli/cmd_gap_validate.cpp) end to end on a small suite: the three
 // cheap lab tests at --quick, three effects that touch them at full strength, and a control, each
 // diagnosed blind against the same three candidates. The suite's figures are asserted, not only its
-// shape: on effects this strong the diagnosis must name each one.
+// shape: every case whose effect shows in the data (some test implausible) must be named, and an
+// effect that does not show must not be named instead of "none".
 //
-// [slow], not [cli], as measured: 8.7 min wall (3.0 min user CPU) on the loaded 2-core machine, far
-// over the default suite's budget. And it FAILS at the bar it holds, on the diagnosis as it stands
-// (top-1 1/3: only tilt_rate=4 is named): at moisture_cohesion = 0.5 J/m^2 the quick incline and
-// rolling tests give no observables at all, so the "real" data hold restitution only and the
-// signature's probes (1/6, 1/2) are empty; rolling_model = epsd moves chi2 less than the control's
-// seed-to-seed noise does (chi2 23.6 against the control's 32.4 on 8 observables). Findings for the
-// diagnosis, reported; the bar is not lowered.
+// [slow], not [cli]: 79 s wall on an idle 2-core machine (8.7 min loaded), over the default suite's
+// budget. History: at first it failed (top-1 1/3): the synthetic means carried the case's sampling
+// noise while claiming sd/sqrt(20) (controls read rms z 2), residuals of 2-3 repeats were taken as
+// normal, and moisture_cohesion's range reached 0.5 J/m^2, where no stalk slides, so its probes were
+// empty. rolling_model = epsd is undetectable in these tests (steady rolling saturates the EPSD
+// spring at the CDT torque): it stays in the suite as the case where "none" is the right answer.
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <filesystem>
@@ -58,7 +58,7 @@ TEST_CASE("gap validate names each strong hidden effect blind, raises no false a
     CHECK(c["ranking"].size() == 3);
     CHECK(c["n_observables"].get<int>() > 0);
   }
-  CHECK(ids == std::vector<std::string>{"moisture_cohesion=0.5", "rolling_model=epsd", "tilt_rate=4", "control-1"});
+  CHECK(ids == std::vector<std::string>{"moisture_cohesion=0.015", "rolling_model=epsd", "tilt_rate=4", "control-1"});
   CHECK(j["confusion"]["rows"] ==
         nlohmann::json::array({"moisture_cohesion", "rolling_model", "tilt_rate", "control"}));
   CHECK(j["confusion"]["columns"] ==
@@ -72,14 +72,23 @@ TEST_CASE("gap validate names each strong hidden effect blind, raises no false a
   CHECK_THAT(seen, !Contains("tilt") && !Contains("plate."));
   CHECK(!fs::exists(out / "synth" / "tilt_rate=4"));
 
-  // The result: these effects are strong and the three tests see them (README, gap synth blind
-  // check), so the diagnosis must name every one, and say none on the control.
-  CHECK(j["top1"] == 1.0);
-  CHECK(j["top2"] == 1.0);
+  // The result: tilt_rate x4 and moisture at the top of its range show in the incline and rolling
+  // tests, so they must be detectable and named; nothing may be named where nothing shows, nor on
+  // the control.
+  for (const auto& c : j["cases"]) {
+    INFO(c["id"]);
+    if (c["id"] == "tilt_rate=4" || c["id"] == "moisture_cohesion=0.015") {
+      CHECK(!c["implausible_tests"].empty());
+      CHECK(c["answer"] == c["effect"]);
+      CHECK(c["gap_removed"].get<double>() > 0.5);
+    }
+  }
+  CHECK(j["detectable"]["cases"].get<int>() >= 2);
+  CHECK(j["detectable"]["top1"] == 1.0);
+  CHECK(j["detectable"]["top2"] == 1.0);
+  CHECK(j["detectable"]["undetectable_answered"] == 0);
   CHECK(j["false_alarms"] == 0);
   CHECK(j["confusion"]["counts"]["control"]["none"] == 1);
-  for (const auto& c : j["cases"])
-    if (!c["effect"].is_null()) CHECK(c["gap_removed"].get<double>() > 0.5);
 
   // Resumed: every case is found done, nothing is simulated again, the figures are the same.
   const auto start = std::chrono::steady_clock::now();

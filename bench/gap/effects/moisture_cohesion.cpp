@@ -5,10 +5,15 @@
 // The plate tests (rolling, incline) have one pair, stalk-steel; in the repose test the same gamma
 // wets the stalk-stalk contacts of the pile and the stalk-steel ones of cylinder and plate
 // (contact.surface_energy serves both there).
-// Range: at gamma = 0.2 J/m^2 a full-size stalk (r* ~ 5 mm on a plate) is pulled with
-// 1.5 pi 0.2 0.005 = 4.7 mN, about its own weight (326 kg/m^3 x pi 5^2 x 20 mm^3 x g = 5.0 mN);
-// 0.5 J/m^2 is well past where it would stick to a tilted plate. Between two coarse-level stalks
-// (spheres of ~5 mm, r* ~ 2.5 mm) the pull-off is half that per contact.
+// Range: the real stalks slid and rolled on the steel plate (sections 2.3.4-2.3.5), so their
+// cohesion must leave the plate tests working. Measured at --quick (seed 5; stalk-steel mu_s
+// 0.63 and mu_r 0.111 at gamma = 0): gamma = 0.0033 / 0.0067 / 0.01 J/m^2 give mu_s 0.70 / 0.78 /
+// 0.86 and mu_r 0.117 / 0.124 / 0.131; at 0.02 one of three stalks no longer slides (mu_s 1.2 for
+// the other two), at 0.05 none does. The pull-off acts at every sphere of the clump touching the
+// plate, several per stalk, so it reaches the weight long before the one-contact estimate
+// 1.5 pi gamma r* (r* ~ 5 mm: 0.024 mN per 0.001 J/m^2 against a weight of ~5 mN) says. Hence
+// [0, 0.015]: up to the edge of what the plate tests can still measure. An earlier range up to
+// 0.5 put both signature probes where no stalk slid, so the effect had no signature at all.
 // Neutral: gamma = 0 with the JKR model switched on (a zero pull-off).
 #include "bench/gap/effect.hpp"
 
@@ -25,7 +30,7 @@ const EffectRegistration moisture_cohesion{
     {"moisture_cohesion", "contact",
      "moisture (22-36 %, section 2.1) as a simplified JKR pull-off 3/2 pi gamma r* in every stalk contact",
      {"surface_energy", "J/m^2", "JKR surface energy gamma of the stalk-steel pair (repose: and stalk-stalk)", 0.0,
-      0.0, 0.5, {}},
+      0.0, 0.015, {}},
      {"rolling", "incline", "repose"},
      overrides}};
 
