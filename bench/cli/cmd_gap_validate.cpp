@@ -21,6 +21,7 @@
 
 #include "bench/cli/command.hpp"
 #include "bench/gap/validation.hpp"
+#include "bench/lab/lab_test.hpp"
 
 namespace calbench::cli {
 namespace {
@@ -29,6 +30,7 @@ namespace fs = std::filesystem;
 
 struct ValidateArgs {
   gap::ValidationPlan plan;
+  std::vector<std::string> sets;  ///< TEST:KEY=VALUE
   std::string out, case_id;
   int threads = 1, jobs = 1;
   bool json = false, keep_runs = false;
@@ -76,6 +78,7 @@ std::vector<std::string> child_arguments(const ValidateArgs& a, const std::strin
   if (!a.plan.candidates.empty()) v.insert(v.end(), {"--candidates", joined(a.plan.candidates)});
   if (a.plan.quick) v.push_back("--quick");
   if (a.keep_runs) v.push_back("--keep-runs");
+  for (const auto& set : a.sets) v.insert(v.end(), {"--set", set});
   return v;
 }
 
@@ -121,8 +124,26 @@ std::optional<std::string> run_here(const gap::ValidationCase& c, const gap::Pla
   }
 }
 
+// "TEST:KEY=VALUE" into plan.sets[TEST]; the test must be a lab test (the key is checked by the run).
+void parse_sets(ValidateArgs& a) {
+  a.plan.sets.clear();
+  for (const auto& set : a.sets) {
+    const auto colon = set.find(':');
+    if (colon == std::string::npos || colon == 0 || set.find('=', colon) == std::string::npos)
+      throw InputError("gap validate --set '" + set + "': expected TEST:KEY=VALUE, e.g. repose:repeats=3");
+    const std::string test = set.substr(0, colon);
+    try {
+      lab::find_lab_test(test);
+    } catch (const std::exception& e) {
+      throw InputError("gap validate --set '" + set + "': " + e.what());
+    }
+    a.plan.sets[test].push_back(set.substr(colon + 1));
+  }
+}
+
 void validate(ValidateArgs& a) {
   if (a.jobs < 1) throw InputError("gap validate: expected --jobs >= 1");
+  parse_sets(a);
   const auto suite = gap::plan_validation(a.plan);
   const fs::path out = a.out;
   gap::ValidationRunOptions options;
@@ -262,6 +283,9 @@ void add(CLI::App& root) {
   v->add_option("--confirm", a.plan.confirm, "Confirming runs of the top K effects per diagnosis")
       ->capture_default_str()
       ->check(CLI::Range(0, 100));
+  v->add_option("--set", a.sets,
+                "TEST:KEY=VALUE override of every run of a lab test, synthetic and diagnostic (repeatable; e.g. "
+                "repose:repeats=3 gives a --quick pile a spread)");
   v->add_option("--threads", a.threads, "OpenMP threads per simulation")->capture_default_str()->check(CLI::Range(1, 256));
   v->add_option("--jobs", a.jobs, "Cases run at once, in child processes")->capture_default_str()->check(CLI::Range(1, 64));
   v->add_flag("--keep-runs", a.keep_runs, "Keep each case's synthetic runs in DIR/synth/ID (they name the effect)");

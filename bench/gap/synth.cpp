@@ -26,6 +26,8 @@ SynthResult synthesise(const SynthOptions& o) {
   for (const auto& test : tests) {
     lab::LabRunOptions run;
     run.sets = effect_overrides(test, o.quick, o.effects);
+    if (const auto given = o.sets.find(test); given != o.sets.end())
+      run.sets.insert(run.sets.begin(), given->second.begin(), given->second.end());
     run.out = o.runs / test;
     run.seed = o.seed;
     run.quick = o.quick;

@@ -43,6 +43,8 @@ struct SynthOptions {
   int repeats = 20;                ///< n of a synthetic measurement without simulated spread, (c)
   double relative_sd = 0.03;       ///< sigma / |v| where the simulation gives no spread, (c)
   std::filesystem::path runs;      ///< where the lab tests write (they name the effect's keys)
+  /// Per lab test, `--set` overrides applied before the effects' (the setup both sides share).
+  std::map<std::string, std::vector<std::string>> sets;
   bool show_progress = false;
 };
 

@@ -571,6 +571,7 @@ CaseOutcome run_validation_case(const ValidationCase& c, const PlannedSuite& sui
     so.quick = options.plan.quick;
     so.threads = options.threads;
     so.runs = synth_runs;
+    so.sets = options.plan.sets;
     log("synthesising the measurements (" + join(suite.tests, ", ") + ")");
     const auto synthetic = synthesise(so);
     io::write_file_atomically(file, format_measurements(synthetic.measurements, synth_header(so, synthetic)));
@@ -585,6 +586,7 @@ CaseOutcome run_validation_case(const ValidationCase& c, const PlannedSuite& sui
   d.quick = options.plan.quick;
   d.threads = options.threads;
   d.runs = options.out / "runs";
+  d.sets = options.plan.sets;
   d.log = log;
   const auto diagnosis = diagnose(measured, d);
   io::write_file_atomically(folder / "diagnosis.json", diagnosis_json(diagnosis).dump(2) + "\n");
@@ -627,14 +629,13 @@ nlohmann::json write_validation(const fs::path& out, const std::vector<CaseOutco
 nlohmann::json plan_json(const ValidationPlan& plan, const PlannedSuite& suite) {
   nlohmann::json cases = nlohmann::json::array();
   for (const auto& c : suite.cases) cases.push_back(case_json(c));
-  return {{"settings",
-           {{"seed", plan.seed},
-            {"quick", plan.quick},
-            {"tests", suite.tests},
-            {"candidates", suite.candidates},
-            {"confirm", plan.confirm}}},
-          {"cases", cases},
-          {"notes", suite.notes}};
+  nlohmann::json settings = {{"seed", plan.seed},
+                             {"quick", plan.quick},
+                             {"tests", suite.tests},
+                             {"candidates", suite.candidates},
+                             {"confirm", plan.confirm}};
+  if (!plan.sets.empty()) settings["sets"] = plan.sets;  // absent when none, as in suites made before it
+  return {{"settings", settings}, {"cases", cases}, {"notes", suite.notes}};
 }
 
 }  // namespace calbench::gap

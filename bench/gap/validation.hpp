@@ -76,6 +76,9 @@ struct ValidationPlan {
   std::uint64_t seed = 1;               ///< baseline and signatures; cases' seeds derive from it
   bool quick = false;
   int confirm = 2;                      ///< confirming runs of the diagnosis (DiagnoseOptions::confirm)
+  /// Per lab test, `--set` overrides of every run of it, synthetic and diagnostic alike (e.g.
+  /// repose: repeats=3, so that a --quick pile has a spread to compare with).
+  std::map<std::string, std::vector<std::string>> sets;
 };
 
 /// The cases of a plan, in catalogue order then strength, controls last; the measured tests;

@@ -115,3 +115,15 @@ TEST_CASE("gap validate refuses an effect that touches none of the measured test
   CHECK_THAT(r.err, Contains("'substrate' touches none of the measured tests (incline)"));
   CHECK(!fs::exists(folder.path / "v" / "plan.json"));
 }
+
+TEST_CASE("gap validate --set names a bad override's test or form, before any simulation", "[cli]") {
+  TemporaryFolder folder;
+  const auto v = (folder.path / "v").string();
+  const auto form = run_calbench("gap validate --quick --tests incline --set repeats=3 --out \"" + v + "\"");
+  CHECK(form.status == 2);
+  CHECK_THAT(form.err, Contains("--set 'repeats=3'") && Contains("TEST:KEY=VALUE"));
+  const auto test = run_calbench("gap validate --quick --tests incline --set inclin:repeats=3 --out \"" + v + "\"");
+  CHECK(test.status == 2);
+  CHECK_THAT(test.err, Contains("inclin"));
+  CHECK(!fs::exists(folder.path / "v" / "plan.json"));
+}
