@@ -111,7 +111,7 @@ void synth(SynthArgs& a) {
 
 struct DiagnoseArgs {
   std::string measurements, results, keep_runs, campaign;
-  std::vector<std::string> tests, effects;
+  std::vector<std::string> tests, effects, sets;
   bool json = false, quick = false;
   std::uint64_t seed = 1;
   int threads = 1, confirm = 2;
@@ -135,6 +135,8 @@ void diagnose(const DiagnoseArgs& a) {
     if (b.verification) o.baseline[b.test] = *b.verification;
     campaign_summary = b.summary;
   }
+  for (auto& [test, sets] : gap::parse_test_sets(a.sets, "gap diagnose --set"))
+    o.sets[test].insert(o.sets[test].end(), sets.begin(), sets.end());  // after a campaign's own
   if (!a.results.empty()) {
     o.run_missing_baseline = false;
     for (const auto& m : measured.measurements) {
@@ -220,6 +222,9 @@ void add(CLI::App& root) {
   di->add_option("--threads", d.threads, "OpenMP threads per simulation")->capture_default_str()
       ->check(CLI::Range(1, 256));
   di->add_option("--keep-runs", d.keep_runs, "Keep (and reuse) the runs in this folder");
+  di->add_option("--set", d.sets,
+                 "TEST:KEY=VALUE override of every run of a lab test (repeatable; e.g. repose:repeats=3 gives a "
+                 "--quick pile a spread; after a --campaign's own)");
   di->add_flag("--json", d.json, "Print JSON: where, missing, cutoff, ranking, signatures, verdict, gap_before");
   di->callback([] { diagnose(d); });
 }

@@ -20,8 +20,8 @@
 #include <vector>
 
 #include "bench/cli/command.hpp"
+#include "bench/gap/diagnose.hpp"
 #include "bench/gap/validation.hpp"
-#include "bench/lab/lab_test.hpp"
 
 namespace calbench::cli {
 namespace {
@@ -124,26 +124,9 @@ std::optional<std::string> run_here(const gap::ValidationCase& c, const gap::Pla
   }
 }
 
-// "TEST:KEY=VALUE" into plan.sets[TEST]; the test must be a lab test (the key is checked by the run).
-void parse_sets(ValidateArgs& a) {
-  a.plan.sets.clear();
-  for (const auto& set : a.sets) {
-    const auto colon = set.find(':');
-    if (colon == std::string::npos || colon == 0 || set.find('=', colon) == std::string::npos)
-      throw InputError("gap validate --set '" + set + "': expected TEST:KEY=VALUE, e.g. repose:repeats=3");
-    const std::string test = set.substr(0, colon);
-    try {
-      lab::find_lab_test(test);
-    } catch (const std::exception& e) {
-      throw InputError("gap validate --set '" + set + "': " + e.what());
-    }
-    a.plan.sets[test].push_back(set.substr(colon + 1));
-  }
-}
-
 void validate(ValidateArgs& a) {
   if (a.jobs < 1) throw InputError("gap validate: expected --jobs >= 1");
-  parse_sets(a);
+  a.plan.sets = gap::parse_test_sets(a.sets, "gap validate --set");
   const auto suite = gap::plan_validation(a.plan);
   const fs::path out = a.out;
   gap::ValidationRunOptions options;

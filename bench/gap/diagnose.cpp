@@ -296,6 +296,24 @@ std::string verdict(const WhereReport& where, const std::vector<RankedEffect>& r
   return "no effect in the catalogue explains the gap";
 }
 
+std::map<std::string, std::vector<std::string>> parse_test_sets(const std::vector<std::string>& arguments,
+                                                                const std::string& option) {
+  std::map<std::string, std::vector<std::string>> sets;
+  for (const auto& set : arguments) {
+    const auto colon = set.find(':');
+    if (colon == std::string::npos || colon == 0 || set.find('=', colon) == std::string::npos)
+      throw std::invalid_argument(option + " '" + set + "': expected TEST:KEY=VALUE, e.g. repose:repeats=3");
+    const std::string test = set.substr(0, colon);
+    try {
+      lab::find_lab_test(test);
+    } catch (const std::exception& e) {
+      throw std::invalid_argument(option + " '" + set + "': " + e.what());
+    }
+    sets[test].push_back(set.substr(colon + 1));
+  }
+  return sets;
+}
+
 Diagnosis diagnose(const MeasurementSet& measured_in, const DiagnoseOptions& o) {
   if (o.runs.empty()) throw std::invalid_argument("gap diagnose: a folder for the runs is required");
   if (o.confirm < 0) throw std::invalid_argument("gap diagnose: expected --confirm >= 0");

@@ -179,6 +179,12 @@ struct Diagnosis {
   std::uint64_t seed = 1, confirm_seed = 1001;
 };
 
+/// `--set TEST:KEY=VALUE` arguments into per-test overrides (DiagnoseOptions::sets); throws
+/// std::invalid_argument naming the argument for a bad form or an unknown lab test (the key itself
+/// is checked by the lab test's run). `option` names the command's option in messages.
+std::map<std::string, std::vector<std::string>> parse_test_sets(const std::vector<std::string>& arguments,
+                                                                const std::string& option);
+
 /// The whole diagnosis, without the command line; throws std::invalid_argument for an unknown
 /// effect or test, or options.runs empty.
 Diagnosis diagnose(const MeasurementSet& measured, const DiagnoseOptions& options);

@@ -97,3 +97,20 @@ TEST_CASE("gap diagnose compares the paper's measurements with given results and
   CHECK(bad.status == 2);
   CHECK_THAT(bad.err, Contains("no effect called 'wet'"));
 }
+
+TEST_CASE("gap diagnose --set overrides a test's runs, and a bad one is named before any simulation", "[cli]") {
+  TemporaryFolder folder;
+  const auto runs = (folder.path / "runs").string();
+  const auto bad = run_calbench("gap diagnose paper --effects none --set compresion:repeats=2 --keep-runs \"" + runs + "\"");
+  CHECK(bad.status == 2);
+  CHECK_THAT(bad.err, Contains("--set 'compresion:repeats=2'") && Contains("no lab test called 'compresion'"));
+  CHECK(!std::filesystem::exists(folder.path / "runs"));
+  // The override reaches the baseline run: 4 incline repeats at --quick instead of its 3.
+  const auto r = run_calbench("gap diagnose paper --tests incline --quick --effects none --set incline:repeats=4 --json "
+                              "--keep-runs \"" + runs + "\"");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const auto result = nlohmann::json::parse(slurp(folder.path / "runs" / "baseline" / "incline" / "result.json"));
+  CHECK(result["n"] == 4);
+  CHECK(result["sets"] == nlohmann::json::array({"repeats=4"}));
+}
