@@ -17,11 +17,6 @@ std::string exact(double v) {
   return buf;
 }
 
-ojson named(const std::vector<cal::Factor>& f, const Eigen::VectorXd& v) {
-  ojson j = ojson::object();
-  for (std::size_t i = 0; i < f.size(); ++i) j[f[i].name] = v(static_cast<Eigen::Index>(i));
-  return j;
-}
 }  // namespace
 
 cal::DataTable design_table(const CampaignFolder& folder, std::vector<int>* run_ids) {
@@ -102,16 +97,7 @@ ojson analysis_json(const CampaignFolder& folder, const CampaignAnalysis& ca) {
     bounds[p.factors[i].name] = {{"low", p.factors[i].to_actual(p.lower(ii))},
                                  {"high", p.factors[i].to_actual(p.upper(ii))}};
   }
-  auto sols = ojson::array();
-  for (std::size_t s = 0; s < std::min<std::size_t>(r.solutions.size(), 10); ++s) {
-    const auto& sol = r.solutions[s];
-    sols.push_back({{"rank", s + 1},
-                    {"factors", named(p.factors, sol.actual)},
-                    {"coded", named(p.factors, sol.coded)},
-                    {"predicted", sol.predicted(0)},
-                    {"desirability", sol.desirability},
-                    {"starts", sol.starts}});
-  }
+  const auto sols = io::solutions_to_json(p.factors, r.solutions, 10);
   ojson ranges = ojson::object();
   for (std::size_t i = 0; i < p.factors.size(); ++i) {
     const auto ii = static_cast<Eigen::Index>(i);
@@ -128,8 +114,8 @@ ojson analysis_json(const CampaignFolder& folder, const CampaignAnalysis& ca) {
                          {"dimension", r.optimal_set.dimension},
                          {"factor_ranges", ranges}}}};
   const auto& best = r.solutions.front();
-  j["optimum"] = {{"factors", named(p.factors, best.actual)},
-                  {"coded", named(p.factors, best.coded)},
+  j["optimum"] = {{"factors", io::named_values(p.factors, best.actual)},
+                  {"coded", io::named_values(p.factors, best.coded)},
                   {"predicted", best.predicted(0)},
                   {"desirability", best.desirability}};
   return j;

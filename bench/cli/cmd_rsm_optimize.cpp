@@ -19,6 +19,7 @@
 
 #include "bench/cli/command.hpp"
 #include "bench/cli/rsm_model_options.hpp"
+#include "bench/io/rsm_json.hpp"
 #include "calibration/optimize/optimizer.hpp"
 #include "calibration/rsm/analysis.hpp"
 
@@ -71,12 +72,6 @@ std::string fmt(double v, const char* format = "%.6g") {
 
 std::string pad(const std::string& s, std::size_t width) {
   return s.size() >= width ? s : std::string(width - s.size(), ' ') + s;
-}
-
-nlohmann::ordered_json named(const std::vector<cal::Factor>& factors, const Eigen::VectorXd& v) {
-  nlohmann::ordered_json j = nlohmann::ordered_json::object();
-  for (std::size_t i = 0; i < factors.size(); ++i) j[factors[i].name] = v(static_cast<Eigen::Index>(i));
-  return j;
 }
 
 nlohmann::ordered_json ranges(const std::vector<cal::Factor>& factors, const Eigen::VectorXd& lo,
@@ -138,17 +133,7 @@ void run(const OptimizeArgs& a) {
                   {"terms", an.coded_model.terms.size()},
                   {"coded", an.coded_model.equation(an.response, 6)},
                   {"actual", an.actual_model.equation(an.response, 6)}};
-    auto sols = nlohmann::ordered_json::array();
-    for (std::size_t s = 0; s < shown; ++s) {
-      const auto& sol = r.solutions[s];
-      sols.push_back({{"rank", s + 1},
-                      {"factors", named(p.factors, sol.actual)},
-                      {"coded", named(p.factors, sol.coded)},
-                      {"predicted", sol.predicted(0)},
-                      {"desirability", sol.desirability},
-                      {"starts", sol.starts}});
-    }
-    j["solutions"] = sols;
+    j["solutions"] = io::solutions_to_json(p.factors, r.solutions, shown);
     j["distinct_solutions"] = r.solutions.size();
     j["surface"] = {{"is_surface", set.is_surface},
                     {"dimension", set.dimension},

@@ -1,5 +1,6 @@
 #include "bench/io/rsm_json.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace calbench::io {
@@ -125,6 +126,27 @@ json grid_to_json(const cal::ResponseGrid& grid) {
   return {{"factor_x", grid.factor_x}, {"factor_y", grid.factor_y}, {"x_coded", vector(grid.x_coded)},
           {"y_coded", vector(grid.y_coded)}, {"x_actual", vector(grid.x_actual)}, {"y_actual", vector(grid.y_actual)},
           {"response", rows}};
+}
+
+json named_values(const std::vector<cal::Factor>& factors, const Eigen::VectorXd& v) {
+  json j = json::object();
+  for (std::size_t i = 0; i < factors.size(); ++i) j[factors[i].name] = v(static_cast<Eigen::Index>(i));
+  return j;
+}
+
+json solutions_to_json(const std::vector<cal::Factor>& factors, const std::vector<cal::Solution>& solutions,
+                       std::size_t shown) {
+  json sols = json::array();
+  for (std::size_t s = 0; s < std::min(shown, solutions.size()); ++s) {
+    const auto& sol = solutions[s];
+    sols.push_back({{"rank", s + 1},
+                    {"factors", named_values(factors, sol.actual)},
+                    {"coded", named_values(factors, sol.coded)},
+                    {"predicted", sol.predicted(0)},
+                    {"desirability", sol.desirability},
+                    {"starts", sol.starts}});
+  }
+  return sols;
 }
 
 }  // namespace calbench::io

@@ -15,12 +15,21 @@
 //   terms, eliminated. Non-finite numbers are written as null.
 #include <nlohmann/json.hpp>
 
+#include "calibration/optimize/optimizer.hpp"
 #include "calibration/rsm/analysis.hpp"
 #include "calibration/rsm/response_curves.hpp"
 
 namespace calbench::io {
 
 nlohmann::ordered_json analysis_to_json(const calibration::Analysis& analysis, const std::string& file);
+
+/// {FACTOR: v_i} in the factors' order.
+nlohmann::ordered_json named_values(const std::vector<calibration::Factor>& factors, const Eigen::VectorXd& v);
+/// The first `shown` ranked solutions of an optimisation, as `rsm optimize --json` and a campaign's
+/// analysis print them: [{rank, factors: {NAME: actual}, coded: {NAME: coded}, predicted (of the
+/// first response), desirability, starts}].
+nlohmann::ordered_json solutions_to_json(const std::vector<calibration::Factor>& factors,
+                                         const std::vector<calibration::Solution>& solutions, std::size_t shown);
 
 nlohmann::ordered_json curve_to_json(const calibration::ResponseCurve& curve);
 nlohmann::ordered_json grid_to_json(const calibration::ResponseGrid& grid);
