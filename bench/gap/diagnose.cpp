@@ -43,8 +43,8 @@ double chi2_at_coordinate(double x, void* params) {
 
 // Brent's method on [a, b] from m, where the scan found f(m) below both ends; the scan's value if
 // the minimiser cannot improve on it.
-double brent_refine(const ScanContext& context, double a, double m, double b) {
-  gsl_function f{&chi2_at_coordinate, const_cast<ScanContext*>(&context)};
+double brent_refine(ScanContext& context, double a, double m, double b) {
+  gsl_function f{&chi2_at_coordinate, &context};
   const double fa = chi2_at_coordinate(a, f.params), fm = chi2_at_coordinate(m, f.params),
                fb = chi2_at_coordinate(b, f.params);
   if (!(fm < fa && fm < fb)) return m;
@@ -178,9 +178,9 @@ Recalibration recalibrate(const Signature& s, const std::vector<Comparand>& base
   }
   const double a = coordinate(s, s.parameter.low), b = coordinate(s, s.parameter.high);
   std::vector<double> f(scan_points);
-  const ScanContext context{&s, &baseline};
+  ScanContext context{&s, &baseline};  // non-const: GSL's callback takes a void*
   for (int i = 0; i < scan_points; ++i)
-    f[static_cast<std::size_t>(i)] = chi2_at_coordinate(a + (b - a) * i / (scan_points - 1), const_cast<ScanContext*>(&context));
+    f[static_cast<std::size_t>(i)] = chi2_at_coordinate(a + (b - a) * i / (scan_points - 1), &context);
   const auto i = static_cast<int>(std::min_element(f.begin(), f.end()) - f.begin());
   const double x = a + (b - a) * i / (scan_points - 1);
   double refined = x;
