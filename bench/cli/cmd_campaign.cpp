@@ -117,15 +117,16 @@ void status_command(const Args& a) {
     }
   const auto all = folder.db.counts();
   const int jobs = std::max(1, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())) / c.threads);
-  const std::optional<double> mean_wall = done > 0 ? std::optional<double>(wall / done) : std::nullopt;
-  const std::optional<double> eta =
-      mean_wall ? std::optional<double>(*mean_wall * (all.pending + all.running) / jobs) : std::nullopt;
+  // Plain doubles behind a flag: GCC 12 warned -Wmaybe-uninitialized on the std::optional form.
+  const bool timed = done > 0;
+  const double mean_wall = timed ? wall / done : 0.0;
+  const double eta = mean_wall * (all.pending + all.running) / jobs;
   if (a.json) {
     ojson j{{"folder", folder.dir.string()}, {"campaign", c.name}, {"test", c.test}, {"response", c.response}};
     j["counts"] = {{"design", counts_json(folder.db.counts("design"))},
                    {"verification", counts_json(folder.db.counts("verification"))}};
-    j["mean_wall_seconds"] = mean_wall ? ojson(*mean_wall) : ojson(nullptr);
-    j["eta_seconds"] = eta ? ojson(*eta) : ojson(nullptr);
+    j["mean_wall_seconds"] = timed ? ojson(mean_wall) : ojson(nullptr);
+    j["eta_seconds"] = timed ? ojson(eta) : ojson(nullptr);
     auto list = ojson::array();
     for (const auto& r : runs)
       list.push_back({{"run_id", r.run_id},
@@ -154,10 +155,10 @@ void status_command(const Args& a) {
     std::cout << kind << " runs: " << k.done << "/" << k.total() << " done, " << k.failed << " failed, " << k.running
               << " running, " << k.pending << " pending\n";
   }
-  if (mean_wall) {
-    std::cout << "mean wall time per run " << fmt(*mean_wall, "%.1f") << " s";
+  if (timed) {
+    std::cout << "mean wall time per run " << fmt(mean_wall, "%.1f") << " s";
     if (all.pending + all.running > 0)
-      std::cout << "; about " << fmt(*eta, "%.0f") << " s left at " << jobs << " runs at once";
+      std::cout << "; about " << fmt(eta, "%.0f") << " s left at " << jobs << " runs at once";
     std::cout << '\n';
   }
   for (const auto& r : runs)
