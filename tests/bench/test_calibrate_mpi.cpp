@@ -66,24 +66,11 @@ std::string mpirun_command(const std::string& mpirun, int ranks) {
   return s;
 }
 
-// Runs `mpirun -np N calbench ARGS` through the shell, like run_calbench.
+// Runs `mpirun -np N calbench ARGS` through the shell.
 calbench::test::CommandResult run_mpi(const std::string& mpirun, int ranks, const std::string& arguments) {
-  const std::string command = mpirun_command(mpirun, ranks) + "\"" + CALBENCH_EXE + "\" " + arguments;
-  calbench::test::TemporaryFolder tmp;
-  const auto err_file = tmp.path / "err";
-  calbench::test::CommandResult r;
-  FILE* pipe = ::popen((command + " 2>\"" + err_file.string() + "\"").c_str(), "r");
-  if (!pipe) return r;
-  char buffer[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) r.out.append(buffer, n);
-  const int status = ::pclose(pipe);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(err_file);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  r.err = ss.str();
-  return r;
+  calbench::test::CommandOptions options;
+  options.launcher = mpirun_command(mpirun, ranks);
+  return calbench::test::run_calbench(arguments, options);
 }
 
 std::map<std::string, int> statuses(const std::vector<cp::RunRow>& rows) {

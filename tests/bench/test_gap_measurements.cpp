@@ -102,9 +102,9 @@ TEST_CASE("A written measurement file reads back to the same numbers exactly", "
   gap::MeasurementSet set;
   set.material = "cotton_stalk";
   set.description = "a \"quoted\" description";
-  set.measurements.push_back({"repose", "angle", "deg", 0.1 + 0.2, 1.0 / 3.0, 20, "ours", ""});
-  set.measurements.push_back({"rolling", "intercept", "1", -1e-17, std::nullopt, std::nullopt, "", ""});
-  set.measurements.push_back({"density", "particle_density", "kg/m^3", 326.0, std::nullopt, 4, "", ""});
+  set.measurements.push_back({"repose", "angle", "deg", 0.1 + 0.2, 1.0 / 3.0, 20, "ours", "", std::nullopt, std::nullopt});
+  set.measurements.push_back({"rolling", "intercept", "1", -1e-17, std::nullopt, std::nullopt, "", "", std::nullopt, std::nullopt});
+  set.measurements.push_back({"density", "particle_density", "kg/m^3", 326.0, std::nullopt, 4, "", "", std::nullopt, std::nullopt});
   const std::string text = gap::format_measurements(set, "made by a test\n\nsecond line");
   CHECK_THAT(text, Contains("# made by a test\n#\n# second line\n"));
   const auto back = parse(text);

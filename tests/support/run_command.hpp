@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -22,9 +23,13 @@ struct CommandResult {
 struct CommandOptions {
   std::string working_directory;  ///< run there (empty: the test's own working directory)
   bool merge_stderr = false;      ///< standard error into `out`, interleaved as a terminal shows it
+  std::string launcher;           ///< words before the program, e.g. "mpirun -np 3 " (empty: none)
+  // A constructor, so that callers may give only the first ones, {dir} or {dir, true}.
+  CommandOptions(std::string directory = {}, bool merge = false, std::string launcher_words = {})
+      : working_directory(std::move(directory)), merge_stderr(merge), launcher(std::move(launcher_words)) {}
 };
 
-/// Runs `arguments` appended to the calbench executable's path (CALBENCH_EXE).
+/// Runs `arguments` appended to the calbench executable's path (CALBENCH_EXE), after the launcher if any.
 inline CommandResult run_calbench(const std::string& arguments, const CommandOptions& options = {}) {
   namespace fs = std::filesystem;
   static int counter = 0;
@@ -33,7 +38,7 @@ inline CommandResult run_calbench(const std::string& arguments, const CommandOpt
   // Built by appending: GCC 12 warns falsely (-Wrestrict) on chains of string literals and '+'.
   std::string command;
   if (!options.working_directory.empty()) command.append("cd \"").append(options.working_directory).append("\" && ");
-  command.append("\"").append(CALBENCH_EXE).append("\" ").append(arguments);
+  command.append(options.launcher).append("\"").append(CALBENCH_EXE).append("\" ").append(arguments);
   if (options.merge_stderr)
     command.append(" 2>&1");
   else
