@@ -178,7 +178,7 @@ TEST_CASE("The plan moves numbers half and fully towards the farther end (in log
     return v;
   };
   CHECK(values("tilt_rate") == std::vector<std::string>{"half:2.0", "full:4.0"});  // [0.25, 4]: a tie in log, upper
-  CHECK(values("camera_axis_offset") == std::vector<std::string>{"half:25.0", "full:50.0"});
+  CHECK(values("camera_axis_offset") == std::vector<std::string>{"half:-25.0", "full:-50.0"});  // [-50, 20]: the farther end
   CHECK(values("size_distribution") == std::vector<std::string>{"half:0.75", "full:1.0"});  // 0.5 in [0.3, 1]
   CHECK(values("moisture_cohesion") == std::vector<std::string>{"half:0.0075", "full:0.015"});
   const auto drop = values("drop_height");
