@@ -23,6 +23,9 @@ void add(CLI::App& root) {
                     "Simulated time [s] before the bed phase; 0 runs until the bed is at rest")
       ->capture_default_str();
   bench->add_option("--seed", options.seed, "Seed of the random insertion")->capture_default_str();
+  bench->add_option("--checkpoint", options.checkpoint,
+                    "State file of the settled bed: loaded if it exists (only the bed phase runs, for "
+                    "profiling), else written at the start of the bed phase");
   bench->add_flag("--json", json, "Print JSON instead of a table");
   bench->callback([] {
     const auto r = dem_bench::run_benchmark(options);
@@ -44,6 +47,11 @@ void add(CLI::App& root) {
                                   {"bed_height", r.bed_height},
                                   {"peak_rss_bytes", r.peak_rss_bytes},
                                   {"baseline_rss_bytes", r.baseline_rss_bytes},
+                                  {"state_fnv1a", [&] {
+                                     char hex[17];
+                                     std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(r.state_hash));
+                                     return std::string(hex);
+                                   }()},
                                   {"peak_rss_bytes_per_particle",
                                    static_cast<double>(r.peak_rss_bytes - r.baseline_rss_bytes) /
                                        static_cast<double>(r.particles)}}

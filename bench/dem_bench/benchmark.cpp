@@ -6,8 +6,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <stdexcept>
 
+#include "bench/io/files.hpp"
 #include "dem/particles/insertion.hpp"
 #include "dem/simulation.hpp"
 
@@ -93,12 +95,23 @@ BenchmarkResult run_benchmark(const BenchmarkOptions& options) {
   result.particles = options.particles;
   result.threads = options.threads;
   result.time_step = sim.time_step();
-  result.settle = timed(options.steps);
+  const bool replay = !options.checkpoint.empty() && std::filesystem::exists(options.checkpoint);
+  if (replay) {
+    const std::string bytes = io::read_file(options.checkpoint);
+    sim.load_state(std::vector<std::uint8_t>(bytes.begin(), bytes.end()));
+    if (sim.spheres().size() != options.particles)
+      throw std::invalid_argument("--checkpoint " + options.checkpoint + ": holds " +
+                                  std::to_string(sim.spheres().size()) + " spheres, expected --n " +
+                                  std::to_string(options.particles));
+    result.settle = PhaseResult{0, 0.0, 0.0, 0.0, 0, 0.0};
+  } else {
+    result.settle = timed(options.steps);
+  }
 
   // Untimed: until the bed is at rest (mean speed below 1 mm/s) or the given settling time.
   const std::size_t chunk = 1000;
   const double fall_time = std::sqrt(2.0 * region.hi.z() / 9.81);
-  while (true) {
+  while (!replay) {
     sim.run(chunk);
     if (options.settle_time > 0) {
       if (sim.time() >= options.settle_time) break;
@@ -109,13 +122,19 @@ BenchmarkResult run_benchmark(const BenchmarkOptions& options) {
     if (sim.time() > fall_time && mean_speed_sq < 1e-6) break;
     if (sim.time() > 10.0 * fall_time + 2.0) break;
   }
+  if (!replay && !options.checkpoint.empty()) {
+    const auto state = sim.save_state();
+    io::write_file_atomically(options.checkpoint, std::string(state.begin(), state.end()));
+  }
   result.settled_at = sim.time();
   result.bed_height = 0.0;
   for (std::size_t i = 0; i < sim.spheres().size(); ++i)
     result.bed_height = std::max(result.bed_height, sim.spheres().position[i].z() + radius);
   result.bed = timed(options.steps);
-  result.peak_rss_bytes = peak_rss_bytes();
+  result.peak_rss_bytes = peak_rss_bytes();  // before the state's copy below
   result.baseline_rss_bytes = baseline_rss;
+  result.state_hash = 0xcbf29ce484222325ULL;
+  for (const std::uint8_t byte : sim.save_state()) result.state_hash = (result.state_hash ^ byte) * 0x100000001b3ULL;
   return result;
 }
 

@@ -15,6 +15,11 @@ struct BenchmarkOptions {
   std::size_t steps = 5000;       ///< per timed phase
   double settle_time = 0.0;       ///< [s] untimed settling between the phases; 0: until at rest
   std::uint64_t seed = 1;
+  /// For profiling the bed phase alone: when this file exists, the settled state is loaded from it
+  /// (Simulation::load_state) and only the bed phase runs (settle is reported with 0 steps);
+  /// otherwise the run goes as usual and saves the state at the start of the bed phase there.
+  /// The same bed then replays exactly, under callgrind or perf, on any thread count. Empty: none.
+  std::string checkpoint;
 };
 
 struct PhaseResult {
@@ -35,6 +40,9 @@ struct BenchmarkResult {
   double bed_height;         ///< [m] highest sphere top at the start of the bed phase
   std::size_t peak_rss_bytes;
   std::size_t baseline_rss_bytes;  ///< peak RSS before the simulation was built (the program itself)
+  /// FNV-1a hash of Simulation::save_state() after the bed phase: two builds or thread counts
+  /// that agree here ran the same numbers bit for bit (an optimisation check, not a physics one).
+  std::uint64_t state_hash;
 };
 
 /// Runs the benchmark case. Throws std::invalid_argument for a bad option (naming it).
