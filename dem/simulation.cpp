@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <optional>
 #include <stdexcept>
 
@@ -561,26 +562,36 @@ void Simulation::build_wall_candidates() {
   // (and walls that will start rotating) are checked against every sphere.
   std::vector<char> always(walls_.size());
   for (std::size_t w = 0; w < walls_.size(); ++w) always[w] = !walls_[w].motion.angular_velocity.isZero(0.0);
-  std::vector<std::vector<WallCandidate>> rows(n);
-#pragma omp parallel for schedule(dynamic, 256) num_threads(threads_) if (n > 4096)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (s.fixed[i]) continue;  // a fixed body feels no walls
-    for (std::size_t w = 0; w < walls_.size(); ++w)
-      for (int e = 0, m = walls::element_count(walls_[w]); e < m; ++e)
-        if (always[w] || walls::closest_contact(walls_[w], e, s.position[i], s.radius[i], skin_))
-          rows[i].push_back({static_cast<std::uint32_t>(w), static_cast<std::uint32_t>(e)});
-  }
-  // A wall no longer near a sphere forgets their contact, so it starts afresh if they meet again.
-  for (std::size_t w = 0; w < walls_.size(); ++w)
-    for (std::size_t i = 0; i < n; ++i)
-      if (std::none_of(rows[i].begin(), rows[i].end(), [w](const WallCandidate& c) { return c.wall == w; }))
-        wall_history_[w][i].clear();
+  // Each thread lists a contiguous block of spheres into its own buffer (no allocation per
+  // sphere), then the blocks are joined in order: the same list whatever the thread count.
+  const int team = n > 4096 ? threads_ : 1;
+  std::vector<std::vector<WallCandidate>> local(static_cast<std::size_t>(team));
   wall_candidate_offsets_.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i)
-    wall_candidate_offsets_[i + 1] = wall_candidate_offsets_[i] + static_cast<std::uint32_t>(rows[i].size());
+#pragma omp parallel num_threads(team)
+  {
+    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num()), parts = local.size();
+    auto& rows = local[t];
+    for (std::size_t i = n * t / parts; i < n * (t + 1) / parts; ++i) {
+      const std::size_t row_start = rows.size();
+      for (std::size_t w = 0; w < walls_.size() && !s.fixed[i]; ++w) {  // a fixed body feels no walls
+        bool near = false;
+        for (int e = 0, m = walls::element_count(walls_[w]); e < m; ++e)
+          if (always[w] || walls::closest_contact(walls_[w], e, s.position[i], s.radius[i], skin_)) {
+            rows.push_back({static_cast<std::uint32_t>(w), static_cast<std::uint32_t>(e)});
+            near = true;
+          }
+        // A wall no longer near a sphere forgets their contact, so it starts afresh if they meet again.
+        if (!near) wall_history_[w][i].clear();
+      }
+      if (s.fixed[i])
+        for (auto& h : wall_history_) h[i].clear();
+      wall_candidate_offsets_[i + 1] = static_cast<std::uint32_t>(rows.size() - row_start);
+    }
+  }
+  std::partial_sum(wall_candidate_offsets_.begin(), wall_candidate_offsets_.end(), wall_candidate_offsets_.begin());
   wall_candidates_.clear();
   wall_candidates_.reserve(wall_candidate_offsets_[n]);
-  for (const auto& row : rows) wall_candidates_.insert(wall_candidates_.end(), row.begin(), row.end());
+  for (const auto& rows : local) wall_candidates_.insert(wall_candidates_.end(), rows.begin(), rows.end());
   wall_candidates_valid_ = true;
 }
 

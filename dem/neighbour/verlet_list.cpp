@@ -4,19 +4,29 @@
 #include <cmath>
 #include <numeric>
 
+#include <omp.h>
+
 namespace calbench::dem::neighbour {
 namespace {
 
 // Cells of side >= the largest interaction distance, so a sphere's neighbours lie in the 27
-// cells around it. Spheres are bucketed by a counting sort (cell_start / sorted).
+// cells around it. Spheres are bucketed by a counting sort, and each slot keeps a copy of its
+// sphere's position and radius, so a search streams through contiguous memory: the three cells
+// ix-1..ix+1 of one (iy, iz) row are one contiguous run of slots (9 runs per sphere, not 27
+// cells of indices pointing anywhere into the position array).
 struct CellGrid {
+  struct Slot {
+    Vec3 position;
+    double radius;
+    std::uint32_t index;
+  };
   Vec3 origin;
   double inverse_size;
   long nx, ny, nz;
-  std::vector<std::uint32_t> cell_start, sorted;
-  std::vector<std::uint32_t> cell_of;
+  std::vector<std::uint32_t> cell_start;
+  std::vector<Slot> slots;
 
-  CellGrid(const std::vector<Vec3>& x, double cell_size) {
+  CellGrid(const std::vector<Vec3>& x, const std::vector<double>& radius, double cell_size) {
     Vec3 lo = x[0], hi = x[0];
     for (const auto& p : x) {
       lo = lo.cwiseMin(p);
@@ -31,16 +41,17 @@ struct CellGrid {
     nx = static_cast<long>((hi.x() - lo.x()) * inverse_size) + 1;
     ny = static_cast<long>((hi.y() - lo.y()) * inverse_size) + 1;
     nz = static_cast<long>((hi.z() - lo.z()) * inverse_size) + 1;
-    cell_of.resize(x.size());
+    std::vector<std::uint32_t> cell_of(x.size());
     cell_start.assign(static_cast<std::size_t>(nx * ny * nz) + 1, 0);
     for (std::size_t i = 0; i < x.size(); ++i) {
       cell_of[i] = static_cast<std::uint32_t>(index(coordinate(x[i], 0), coordinate(x[i], 1), coordinate(x[i], 2)));
       ++cell_start[cell_of[i] + 1];
     }
     std::partial_sum(cell_start.begin(), cell_start.end(), cell_start.begin());
-    sorted.resize(x.size());
+    slots.resize(x.size());
     std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
-    for (std::size_t i = 0; i < x.size(); ++i) sorted[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+    for (std::size_t i = 0; i < x.size(); ++i)
+      slots[fill[cell_of[i]]++] = {x[i], radius[i], static_cast<std::uint32_t>(i)};
   }
   long coordinate(const Vec3& p, int axis) const {
     const long n = axis == 0 ? nx : axis == 1 ? ny : nz;
@@ -48,15 +59,16 @@ struct CellGrid {
   }
   long index(long ix, long iy, long iz) const { return (iz * ny + iy) * nx + ix; }
 
+  /// Calls f(slot) for every sphere in the 27 cells around p.
   template <class F>
   void for_each_near(const Vec3& p, F&& f) const {
     const long cx = coordinate(p, 0), cy = coordinate(p, 1), cz = coordinate(p, 2);
+    const long x0 = std::max(cx - 1, 0L), x1 = std::min(cx + 1, nx - 1);
     for (long iz = std::max(cz - 1, 0L); iz <= std::min(cz + 1, nz - 1); ++iz)
-      for (long iy = std::max(cy - 1, 0L); iy <= std::min(cy + 1, ny - 1); ++iy)
-        for (long ix = std::max(cx - 1, 0L); ix <= std::min(cx + 1, nx - 1); ++ix) {
-          const long c = index(ix, iy, iz);
-          for (std::uint32_t k = cell_start[c]; k < cell_start[c + 1]; ++k) f(sorted[k]);
-        }
+      for (long iy = std::max(cy - 1, 0L); iy <= std::min(cy + 1, ny - 1); ++iy) {
+        const std::uint32_t end = cell_start[index(x1, iy, iz) + 1];
+        for (std::uint32_t k = cell_start[index(x0, iy, iz)]; k < end; ++k) f(slots[k]);
+      }
   }
 };
 
@@ -73,60 +85,83 @@ void VerletList::build(const std::vector<Vec3>& position, const std::vector<doub
   const std::size_t n = position.size();
   skin_ = skin;
   ++builds_;
-  reference_ = position;
+  // One pass over the grid (each thread lists its contiguous block of rows into its own buffer),
+  // then the rows are copied into place: the distance tests are done once, not once to count and
+  // again to fill. The rows come out sorted, so the list is the same whatever the thread count.
   std::vector<std::uint32_t> offsets(n + 1, 0);
   std::vector<std::uint32_t> neighbours;
+  const int team = n > 4096 ? threads : 1;
+  std::vector<std::vector<std::uint32_t>> local(static_cast<std::size_t>(team));
   if (n > 0) {
     const double max_radius = *std::max_element(radius.begin(), radius.end());
-    const CellGrid grid(position, 2.0 * max_radius + skin);
-    auto accept = [&](std::size_t i, std::uint32_t j) {
-      if (j <= i || (body[i] >= 0 && body[i] == body[j]) || (fixed[i] && fixed[j])) return false;
-      const double reach = radius[i] + radius[j] + skin;
-      if (!((position[i] - position[j]).squaredNorm() < reach * reach)) return false;
-      return !(excluded && excluded->contains(i, j));
-    };
-    std::vector<std::uint32_t> count(n, 0);
-#pragma omp parallel for schedule(static) num_threads(threads) if (n > 4096)
-    for (std::size_t i = 0; i < n; ++i) {
-      std::uint32_t c = 0;
-      grid.for_each_near(position[i], [&](std::uint32_t j) { c += accept(i, j); });
-      count[i] = c;
+    const CellGrid grid(position, radius, 2.0 * max_radius + skin);
+    // Clump-mates, pairs of fixed spheres and excluded (bonded) pairs are rare: test them only
+    // when there are any.
+    const bool any_special = excluded != nullptr || std::any_of(body.begin(), body.end(), [](int b) { return b >= 0; }) ||
+                             std::any_of(fixed.begin(), fixed.end(), [](char f) { return f != 0; });
+#pragma omp parallel num_threads(team)
+    {
+      const std::size_t t = static_cast<std::size_t>(omp_get_thread_num()), parts = local.size();
+      std::vector<std::uint32_t>& rows = local[t];
+      rows.reserve(8 * (n / parts + 1));
+      for (std::size_t i = n * t / parts; i < n * (t + 1) / parts; ++i) {
+        const Vec3 xi = position[i];
+        const double ri = radius[i];
+        const std::size_t row_start = rows.size();
+        grid.for_each_near(xi, [&](const CellGrid::Slot& slot) {
+          const std::uint32_t j = slot.index;
+          if (j <= i) return;
+          const double reach = ri + slot.radius + skin;
+          if (!((xi - slot.position).squaredNorm() < reach * reach)) return;
+          if (any_special && ((body[i] >= 0 && body[i] == body[j]) || (fixed[i] && fixed[j]) ||
+                              (excluded && excluded->contains(i, j))))
+            return;
+          rows.push_back(j);
+        });
+        std::sort(rows.begin() + static_cast<std::ptrdiff_t>(row_start), rows.end());
+        offsets[i + 1] = static_cast<std::uint32_t>(rows.size() - row_start);
+      }
     }
-    for (std::size_t i = 0; i < n; ++i) offsets[i + 1] = offsets[i] + count[i];
+    std::partial_sum(offsets.begin(), offsets.end(), offsets.begin());
     neighbours.resize(offsets[n]);
-#pragma omp parallel for schedule(static) num_threads(threads) if (n > 4096)
-    for (std::size_t i = 0; i < n; ++i) {
-      std::uint32_t k = offsets[i];
-      grid.for_each_near(position[i], [&](std::uint32_t j) {
-        if (accept(i, j)) neighbours[k++] = j;
-      });
-      std::sort(neighbours.begin() + offsets[i], neighbours.begin() + offsets[i + 1]);
-    }
   }
-  // Carry the history of pairs that were listed before (rows are sorted, so a merge finds them).
+  // Copy the rows into place and carry the history of pairs that were listed before (rows are
+  // sorted, so a merge finds them). Every carried history is copied, even an untouched one, whose
+  // zeros may be -0.0: the checkpoint then stays the same to the byte as before this pass was fused.
   std::vector<contact::ContactHistory> history(neighbours.size());
+  std::vector<std::uint8_t> touching(neighbours.size(), 0);
   const std::size_t old_rows = offsets_.size() - 1;
-#pragma omp parallel for schedule(static) num_threads(threads) if (n > 4096)
-  for (std::size_t i = 0; i < std::min(n, old_rows); ++i) {
-    std::uint32_t a = offsets_[i];
-    const std::uint32_t a_end = offsets_[i + 1];
-    for (std::uint32_t k = offsets[i]; k < offsets[i + 1] && a < a_end; ++k) {
-      while (a < a_end && neighbours_[a] < neighbours[k]) ++a;
-      if (a < a_end && neighbours_[a] == neighbours[k]) history[k] = history_[a];
+#pragma omp parallel num_threads(team)
+  {
+    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num()), parts = local.size();
+    const std::size_t first = n * t / parts, last = n * (t + 1) / parts;
+    if (first < last) std::copy(local[t].begin(), local[t].end(), neighbours.begin() + offsets[first]);
+    for (std::size_t i = first; i < std::min(last, old_rows); ++i) {
+      std::uint32_t a = offsets_[i];
+      const std::uint32_t a_end = offsets_[i + 1];
+      for (std::uint32_t k = offsets[i]; k < offsets[i + 1] && a < a_end; ++k) {
+        while (a < a_end && neighbours_[a] < neighbours[k]) ++a;
+        if (a < a_end && neighbours_[a] == neighbours[k]) {
+          history[k] = history_[a];
+          touching[k] = !history[k].tangential_displacement.isZero(0.0) || !history[k].rolling_spring_torque.isZero(0.0);
+        }
+      }
     }
   }
+  reference_ = position;
   offsets_ = std::move(offsets);
   neighbours_ = std::move(neighbours);
   history_ = std::move(history);
-  touching_from_history();
-  weigh_rows(radius);
+  touching_ = std::move(touching);
+  weigh_rows(radius, team);
 }
 
-void VerletList::weigh_rows(const std::vector<double>& radius) {
+void VerletList::weigh_rows(const std::vector<double>& radius, int threads) {
   const std::size_t n = offsets_.size() - 1;
   work_prefix_.assign(1, 0);
   if (reference_.size() != n || radius.size() != n) return;
   work_prefix_.resize(n + 1);
+#pragma omp parallel for schedule(static) num_threads(threads) if (n > 4096)
   for (std::size_t i = 0; i < n; ++i) {
     std::uint64_t work = 1;
     for (std::uint32_t k = offsets_[i]; k < offsets_[i + 1]; ++k) {
@@ -134,8 +169,9 @@ void VerletList::weigh_rows(const std::vector<double>& radius) {
       const double reach = radius[i] + radius[j];
       work += (reference_[i] - reference_[j]).squaredNorm() < reach * reach ? 13 : 1;
     }
-    work_prefix_[i + 1] = work_prefix_[i] + work;
+    work_prefix_[i + 1] = work;
   }
+  std::partial_sum(work_prefix_.begin(), work_prefix_.end(), work_prefix_.begin());
 }
 
 std::pair<std::size_t, std::size_t> VerletList::rows_for(int part, int parts) const {

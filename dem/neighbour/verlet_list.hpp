@@ -50,7 +50,7 @@ class VerletList {
   /// the bed. Depends only on the list and its build positions, so a restart splits the same way.
   std::pair<std::size_t, std::size_t> rows_for(int part, int parts) const;
   /// Recounts the work per row from the build positions (after load(), which has no radii).
-  void weigh_rows(const std::vector<double>& radius);
+  void weigh_rows(const std::vector<double>& radius, int threads = 1);
 
   const std::vector<std::uint32_t>& offsets() const { return offsets_; }
   const std::vector<std::uint32_t>& neighbours() const { return neighbours_; }
