@@ -7,6 +7,16 @@
 # SETTLE_TIME (seconds of simulated time, default 0 = until at rest) fixes the untimed settling
 # between the phases, which keeps the N = 50,000 rows affordable; THREADS (default "1 2") picks the rows; REPEAT (default 2) runs of each code alternate and the best of each is kept: on a shared
 # machine the slowest runs measure the neighbours, not the code.
+#
+# Profiling one bed (the same state for both codes' replays; the counts are deterministic, unlike
+# times on a shared machine):
+#   calbench dem bench --n 50000 --steps 2000 --settle-time 0.15 --checkpoint bed.state     # once
+#   valgrind --tool=callgrind --toggle-collect='*Simulation::advance*' \
+#       calbench dem bench --n 50000 --threads 1 --steps 300 --checkpoint bed.state --json   # bed only
+#   liggghts -in liggghts/in.bench -var SAVE 1 -var RESTART bed.restart ... (as below)      # once
+#   valgrind --tool=callgrind --toggle-collect='*Verlet::run*' liggghts -in liggghts/in.replay \
+#       -var RESTART bed.restart -var DT <time_step> -var STEPS 300 -var PX 1 -log none
+# state_fnv1a in the JSON is a hash of the final state: equal hashes, same numbers to the byte.
 set -euo pipefail
 # On a machine shared with other jobs, spinning OpenMP threads wait for descheduled partners at
 # every barrier; sleeping waiters measured 5-9x faster with 2 threads here.
