@@ -267,6 +267,9 @@ void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
   const bool has_bonds = !bonds_.empty();
   std::size_t broken_bonds = 0;
   bool next_moved = false;
+  // Per thread: its force buffer and the rows [first, last) it can have written this evaluation.
+  std::vector<std::pair<std::size_t, std::size_t>> written(static_cast<std::size_t>(team));
+  std::vector<Vec3*> team_force(static_cast<std::size_t>(team)), team_torque(static_cast<std::size_t>(team));
 
 #pragma omp parallel num_threads(team) reduction(|| : next_moved)
   {
@@ -307,7 +310,13 @@ void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
     std::uint8_t* const touched = pair_touching.data();
     const contact::ContactLaw law = law_;
     std::size_t contacts = 0;
+    std::size_t last_written = last_row;
     for (std::size_t i = first_row; i < last_row; ++i) {
+      const std::uint32_t row_begin = row_offsets[i], row_end = row_offsets[i + 1];
+      // Rows without partners are common (the top of a half list, sparse rain): nothing to load.
+      if (row_begin == row_end) continue;
+      // Rows are sorted: the last partner is the highest sphere this row can write.
+      last_written = std::max<std::size_t>(last_written, partners[row_end - 1] + 1);
       // Everything of sphere i is loaded once and its force summed locally: the compiler cannot
       // prove that writes to force[j] leave sphere i's fields alone.
       const Vec3 xi = position[i], vi = velocity[i], wi = angular_velocity[i];
@@ -315,7 +324,8 @@ void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
       const bool fixed_i = is_fixed[i];
       const material::MixedPair* pair_row = &table_.pair(material_index[i], 0);
       Vec3 force_i = Vec3::Zero(), torque_i = Vec3::Zero();
-      for (std::uint32_t k = row_offsets[i], row_end = row_offsets[i + 1]; k < row_end; ++k) {
+      const std::size_t contacts_before = contacts;
+      for (std::uint32_t k = row_begin; k < row_end; ++k) {
         const std::uint32_t j = partners[k];
         const Vec3 d = xi - position[j];
         const double rj = radius[j];
@@ -366,10 +376,17 @@ void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
         torque[j] += out.rolling_torque_j - arm_j * normal_cross_tangential;
         ++contacts;
       }
-      force[i] += force_i;
-      torque[i] += torque_i;
+      // A row without a contact adds +0.0, which changes no sum: skip the buffer's read and write.
+      if (contacts != contacts_before) {
+        force[i] += force_i;
+        torque[i] += torque_i;
+      }
     }
     buffer.contacts = contacts;
+    // The bonds below write anywhere in thread 0's buffer.
+    written[omp_get_thread_num()] = {omp_get_thread_num() == 0 ? 0 : first_row, has_bonds && omp_get_thread_num() == 0 ? n : last_written};
+    team_force[omp_get_thread_num()] = force;
+    team_torque[omp_get_thread_num()] = torque;
 #pragma omp barrier
 
     // Bonds (serial: a stalk has a few thousand) into thread 0's buffer, after every pair force and
@@ -380,19 +397,41 @@ void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
     }
 
     // Sum the threads' forces, add the walls', and (in a step) give free spheres their second half
-    // kick at once, while their data is in cache.
+    // kick at once, while their data is in cache. Arrays in locals as in the pair loop (this pass
+    // took ~250 instructions a sphere through the members, callgrind, N = 50,000 rain). Buffer b
+    // is read only over the rows its thread can have written (see `written`): elsewhere it holds
+    // +0.0, and leaving out a +0.0 keeps the sum's bits (a sum started at +0.0 is never -0.0).
+    Vec3* const sphere_force = s.force.data();
+    Vec3* const sphere_torque = s.torque.data();
+    Vec3* const sphere_position = s.position.data();
+    Vec3* const sphere_velocity = s.velocity.data();
+    Vec3* const sphere_angular_velocity = s.angular_velocity.data();
+    const double* const sphere_mass = s.mass.data();
+    const double* const sphere_inertia = s.inertia.data();
+    const double* const sphere_radius = s.radius.data();
+    const int* const sphere_body = s.body.data();
+    const char* const sphere_fixed = s.fixed.data();
+    const std::uint32_t* const wall_offsets = wall_candidate_offsets_.data();
+    const Vec3 gravity = gravity_;
+    // The team's buffers, in locals after the barrier (`team_size` and the vectors are shared and
+    // would be reloaded for every sphere: 61 instructions a sphere on 2 threads, callgrind).
+    const std::size_t buffer_count = team_size;
+    Vec3* const* const buffer_force = team_force.data();
+    Vec3* const* const buffer_torque = team_torque.data();
+    const std::pair<std::size_t, std::size_t>* const buffer_rows = written.data();
 #pragma omp for schedule(static) nowait
     for (std::size_t i = 0; i < n; ++i) {
       Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
-      for (std::size_t b = 0; b < team_size; ++b) {
-        f += buffers_[b].force[i];
-        tq += buffers_[b].torque[i];
-        buffers_[b].force[i] = buffers_[b].torque[i] = Vec3::Zero();
+      for (std::size_t b = 0; b < buffer_count; ++b) {
+        if (i < buffer_rows[b].first || i >= buffer_rows[b].second) continue;
+        f += buffer_force[b][i];
+        tq += buffer_torque[b][i];
+        buffer_force[b][i] = buffer_torque[b][i] = Vec3::Zero();
       }
-      const double ri = s.radius[i];
-      const bool fixed_i = s.fixed[i];
-      const std::uint32_t row_end = wall_candidate_offsets_[i + 1];
-      for (std::uint32_t k = wall_candidate_offsets_[i]; k < row_end && !fixed_i;) {
+      const double ri = sphere_radius[i];
+      const bool fixed_i = sphere_fixed[i];
+      const std::uint32_t row_end = wall_offsets[i + 1];
+      for (std::uint32_t k = wall_offsets[i]; k < row_end && !fixed_i;) {
         const std::uint32_t w = wall_candidates_[k].wall;
         const walls::Wall& wall = walls_[w];
         contact::ContactHistory& h = wall_history_[w][i];
@@ -432,21 +471,25 @@ void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
         }
         if (!touching) h.clear();
       }
-      s.force[i] = f;
-      s.torque[i] = tq;
-      if (kick && s.body[i] < 0 && !fixed_i) {
-        // In locals: the compiler cannot tell the velocity stores from the mass array.
-        const Vec3 dv = half_dt * ((1.0 / s.mass[i]) * f + gravity_), dw = (half_dt / s.inertia[i]) * tq;
-        Vec3 v = s.velocity[i] + dv, w = s.angular_velocity[i] + dw;
+      // Within run() the next step's first kick is done here and nothing reads the stored total
+      // before the next evaluation rewrites it, so only the last step of a run() (and a clump's
+      // constituents, summed below) store it: one write of 48 bytes a sphere a step fewer.
+      if (!(kick && drift_next) || sphere_body[i] >= 0) {
+        sphere_force[i] = f;
+        sphere_torque[i] = tq;
+      }
+      if (kick && sphere_body[i] < 0 && !fixed_i) {
+        const Vec3 dv = half_dt * ((1.0 / sphere_mass[i]) * f + gravity), dw = (half_dt / sphere_inertia[i]) * tq;
+        Vec3 v = sphere_velocity[i] + dv, w = sphere_angular_velocity[i] + dw;
         if (drift_next) {  // advance()'s first pass, for the next step
           v += dv;
           w += dw;
-          const Vec3 x = s.position[i] + dt * v;
-          s.position[i] = x;
+          const Vec3 x = sphere_position[i] + dt * v;
+          sphere_position[i] = x;
           next_moved = next_moved || neighbours_.moved_too_far(i, x);
         }
-        s.velocity[i] = v;
-        s.angular_velocity[i] = w;
+        sphere_velocity[i] = v;
+        sphere_angular_velocity[i] = w;
       }
     }
 
