@@ -163,11 +163,11 @@ void VerletList::weigh_rows(const std::vector<double>& radius, int threads) {
   work_prefix_.resize(n + 1);
 #pragma omp parallel for schedule(static) num_threads(threads) if (n > 4096)
   for (std::size_t i = 0; i < n; ++i) {
-    std::uint64_t work = 1;
+    std::uint64_t work = offsets_[i + 1] > offsets_[i] ? 7 : 1;
     for (std::uint32_t k = offsets_[i]; k < offsets_[i + 1]; ++k) {
       const std::uint32_t j = neighbours_[k];
       const double reach = radius[i] + radius[j];
-      work += (reference_[i] - reference_[j]).squaredNorm() < reach * reach ? 13 : 1;
+      work += (reference_[i] - reference_[j]).squaredNorm() < reach * reach ? 28 : 4;
     }
     work_prefix_[i + 1] = work;
   }

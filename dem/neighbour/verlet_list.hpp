@@ -45,9 +45,12 @@ class VerletList {
 
   /// Rows [first, last) of part `part` of `parts` for a parallel pass over the list: contiguous
   /// (neighbours stay near in memory) and of equal estimated work, counted at the build as
-  /// 1 per sphere, 1 per listed pair and 12 per pair then in contact (a touching pair costs ~12x a
-  /// listed one, callgrind). A bed under sparse rain split into halves by index gave one thread
-  /// the bed. Depends only on the list and its build positions, so a restart splits the same way.
+  /// 1 per row, 6 more per non-empty row, 4 per listed pair and 24 more per pair then in contact,
+  /// in proportion to the instructions the pair loop spends on each (callgrind, least squares over
+  /// two splits of the N = 50,000 bed under rain: ~9, ~61, ~42 and ~250; the former weights 1 per
+  /// row, 1 per pair apart, 13 per pair in contact gave one thread 1.7x the other's work). A bed
+  /// under sparse rain split into halves by index gave one thread the bed. Depends only on the
+  /// list and its build positions, so a restart splits the same way.
   std::pair<std::size_t, std::size_t> rows_for(int part, int parts) const;
   /// Recounts the work per row from the build positions (after load(), which has no radii).
   void weigh_rows(const std::vector<double>& radius, int threads = 1);
