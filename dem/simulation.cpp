@@ -283,8 +283,6 @@ void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
       buffer.torque.assign(n, Vec3::Zero());
     }
     buffer.zeroed = false;
-    buffer.wall_force.assign(wall_count, Vec3::Zero());
-    buffer.wall_torque.assign(wall_count, Vec3::Zero());
     buffer.contacts = 0;
     buffer.wall_contacts = 0;
     Vec3* force = buffer.force.data();
@@ -413,6 +411,11 @@ void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
     const char* const sphere_fixed = s.fixed.data();
     const std::uint32_t* const wall_offsets = wall_candidate_offsets_.data();
     const Vec3 gravity = gravity_;
+    // Wall loads and counts in this thread's own memory until the end of the pass: the buffers'
+    // small wall arrays of two threads can share a cache line, which every wall contact would
+    // then pass back and forth between the cores.
+    std::vector<Vec3> wall_force(wall_count, Vec3::Zero()), wall_torque(wall_count, Vec3::Zero());
+    std::size_t wall_contacts = 0;
     // The team's buffers, in locals after the barrier (`team_size` and the vectors are shared and
     // would be reloaded for every sphere: 61 instructions a sphere on 2 threads, callgrind).
     const std::size_t buffer_count = team_size;
@@ -464,10 +467,10 @@ void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
           const Vec3 fw = out.normal_force * c->normal + out.tangential_force;
           f += fw;
           tq += out.rolling_torque_i - arm * c->normal.cross(out.tangential_force);
-          buffer.wall_force[w] -= fw;
-          buffer.wall_torque[w] += (c->point - wall.motion.rotation_centre - wall.translation).cross(-fw) +
-                                   out.rolling_torque_j;
-          ++buffer.wall_contacts;
+          wall_force[w] -= fw;
+          wall_torque[w] += (c->point - wall.motion.rotation_centre - wall.translation).cross(-fw) +
+                            out.rolling_torque_j;
+          ++wall_contacts;
         }
         if (!touching) h.clear();
       }
@@ -492,6 +495,9 @@ void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
         sphere_angular_velocity[i] = w;
       }
     }
+    buffer.wall_force = std::move(wall_force);
+    buffer.wall_torque = std::move(wall_torque);
+    buffer.wall_contacts = wall_contacts;
 
     // Clumps: total force and torque about the centre from their constituents, then their kick.
     // (Every thread sees the same clump count, so all or none meet at the barrier.)
