@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <optional>
 #include <stdexcept>
 
@@ -266,6 +267,9 @@ void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
   const bool has_bonds = !bonds_.empty();
   std::size_t broken_bonds = 0;
   bool next_moved = false;
+  // Per thread: its force buffer and the rows [first, last) it can have written this evaluation.
+  std::vector<std::pair<std::size_t, std::size_t>> written(static_cast<std::size_t>(team));
+  std::vector<Vec3*> team_force(static_cast<std::size_t>(team)), team_torque(static_cast<std::size_t>(team));
 
 #pragma omp parallel num_threads(team) reduction(|| : next_moved)
   {
@@ -279,8 +283,6 @@ void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
       buffer.torque.assign(n, Vec3::Zero());
     }
     buffer.zeroed = false;
-    buffer.wall_force.assign(wall_count, Vec3::Zero());
-    buffer.wall_torque.assign(wall_count, Vec3::Zero());
     buffer.contacts = 0;
     buffer.wall_contacts = 0;
     Vec3* force = buffer.force.data();
@@ -306,7 +308,13 @@ void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
     std::uint8_t* const touched = pair_touching.data();
     const contact::ContactLaw law = law_;
     std::size_t contacts = 0;
+    std::size_t last_written = last_row;
     for (std::size_t i = first_row; i < last_row; ++i) {
+      const std::uint32_t row_begin = row_offsets[i], row_end = row_offsets[i + 1];
+      // Rows without partners are common (the top of a half list, sparse rain): nothing to load.
+      if (row_begin == row_end) continue;
+      // Rows are sorted: the last partner is the highest sphere this row can write.
+      last_written = std::max<std::size_t>(last_written, partners[row_end - 1] + 1);
       // Everything of sphere i is loaded once and its force summed locally: the compiler cannot
       // prove that writes to force[j] leave sphere i's fields alone.
       const Vec3 xi = position[i], vi = velocity[i], wi = angular_velocity[i];
@@ -314,7 +322,8 @@ void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
       const bool fixed_i = is_fixed[i];
       const material::MixedPair* pair_row = &table_.pair(material_index[i], 0);
       Vec3 force_i = Vec3::Zero(), torque_i = Vec3::Zero();
-      for (std::uint32_t k = row_offsets[i], row_end = row_offsets[i + 1]; k < row_end; ++k) {
+      const std::size_t contacts_before = contacts;
+      for (std::uint32_t k = row_begin; k < row_end; ++k) {
         const std::uint32_t j = partners[k];
         const Vec3 d = xi - position[j];
         const double rj = radius[j];
@@ -365,10 +374,17 @@ void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
         torque[j] += out.rolling_torque_j - arm_j * normal_cross_tangential;
         ++contacts;
       }
-      force[i] += force_i;
-      torque[i] += torque_i;
+      // A row without a contact adds +0.0, which changes no sum: skip the buffer's read and write.
+      if (contacts != contacts_before) {
+        force[i] += force_i;
+        torque[i] += torque_i;
+      }
     }
     buffer.contacts = contacts;
+    // The bonds below write anywhere in thread 0's buffer.
+    written[omp_get_thread_num()] = {omp_get_thread_num() == 0 ? 0 : first_row, has_bonds && omp_get_thread_num() == 0 ? n : last_written};
+    team_force[omp_get_thread_num()] = force;
+    team_torque[omp_get_thread_num()] = torque;
 #pragma omp barrier
 
     // Bonds (serial: a stalk has a few thousand) into thread 0's buffer, after every pair force and
@@ -379,19 +395,46 @@ void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
     }
 
     // Sum the threads' forces, add the walls', and (in a step) give free spheres their second half
-    // kick at once, while their data is in cache.
+    // kick at once, while their data is in cache. Arrays in locals as in the pair loop (this pass
+    // took ~250 instructions a sphere through the members, callgrind, N = 50,000 rain). Buffer b
+    // is read only over the rows its thread can have written (see `written`): elsewhere it holds
+    // +0.0, and leaving out a +0.0 keeps the sum's bits (a sum started at +0.0 is never -0.0).
+    Vec3* const sphere_force = s.force.data();
+    Vec3* const sphere_torque = s.torque.data();
+    Vec3* const sphere_position = s.position.data();
+    Vec3* const sphere_velocity = s.velocity.data();
+    Vec3* const sphere_angular_velocity = s.angular_velocity.data();
+    const double* const sphere_mass = s.mass.data();
+    const double* const sphere_inertia = s.inertia.data();
+    const double* const sphere_radius = s.radius.data();
+    const int* const sphere_body = s.body.data();
+    const char* const sphere_fixed = s.fixed.data();
+    const std::uint32_t* const wall_offsets = wall_candidate_offsets_.data();
+    const Vec3 gravity = gravity_;
+    // Wall loads and counts in this thread's own memory until the end of the pass: the buffers'
+    // small wall arrays of two threads can share a cache line, which every wall contact would
+    // then pass back and forth between the cores.
+    std::vector<Vec3> wall_force(wall_count, Vec3::Zero()), wall_torque(wall_count, Vec3::Zero());
+    std::size_t wall_contacts = 0;
+    // The team's buffers, in locals after the barrier (`team_size` and the vectors are shared and
+    // would be reloaded for every sphere: 61 instructions a sphere on 2 threads, callgrind).
+    const std::size_t buffer_count = team_size;
+    Vec3* const* const buffer_force = team_force.data();
+    Vec3* const* const buffer_torque = team_torque.data();
+    const std::pair<std::size_t, std::size_t>* const buffer_rows = written.data();
 #pragma omp for schedule(static) nowait
     for (std::size_t i = 0; i < n; ++i) {
       Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
-      for (std::size_t b = 0; b < team_size; ++b) {
-        f += buffers_[b].force[i];
-        tq += buffers_[b].torque[i];
-        buffers_[b].force[i] = buffers_[b].torque[i] = Vec3::Zero();
+      for (std::size_t b = 0; b < buffer_count; ++b) {
+        if (i < buffer_rows[b].first || i >= buffer_rows[b].second) continue;
+        f += buffer_force[b][i];
+        tq += buffer_torque[b][i];
+        buffer_force[b][i] = buffer_torque[b][i] = Vec3::Zero();
       }
-      const double ri = s.radius[i];
-      const bool fixed_i = s.fixed[i];
-      const std::uint32_t row_end = wall_candidate_offsets_[i + 1];
-      for (std::uint32_t k = wall_candidate_offsets_[i]; k < row_end && !fixed_i;) {
+      const double ri = sphere_radius[i];
+      const bool fixed_i = sphere_fixed[i];
+      const std::uint32_t row_end = wall_offsets[i + 1];
+      for (std::uint32_t k = wall_offsets[i]; k < row_end && !fixed_i;) {
         const std::uint32_t w = wall_candidates_[k].wall;
         const walls::Wall& wall = walls_[w];
         contact::ContactHistory& h = wall_history_[w][i];
@@ -424,30 +467,37 @@ void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
           const Vec3 fw = out.normal_force * c->normal + out.tangential_force;
           f += fw;
           tq += out.rolling_torque_i - arm * c->normal.cross(out.tangential_force);
-          buffer.wall_force[w] -= fw;
-          buffer.wall_torque[w] += (c->point - wall.motion.rotation_centre - wall.translation).cross(-fw) +
-                                   out.rolling_torque_j;
-          ++buffer.wall_contacts;
+          wall_force[w] -= fw;
+          wall_torque[w] += (c->point - wall.motion.rotation_centre - wall.translation).cross(-fw) +
+                            out.rolling_torque_j;
+          ++wall_contacts;
         }
         if (!touching) h.clear();
       }
-      s.force[i] = f;
-      s.torque[i] = tq;
-      if (kick && s.body[i] < 0 && !fixed_i) {
-        // In locals: the compiler cannot tell the velocity stores from the mass array.
-        const Vec3 dv = half_dt * ((1.0 / s.mass[i]) * f + gravity_), dw = (half_dt / s.inertia[i]) * tq;
-        Vec3 v = s.velocity[i] + dv, w = s.angular_velocity[i] + dw;
+      // Within run() the next step's first kick is done here and nothing reads the stored total
+      // before the next evaluation rewrites it, so only the last step of a run() (and a clump's
+      // constituents, summed below) store it: one write of 48 bytes a sphere a step fewer.
+      if (!(kick && drift_next) || sphere_body[i] >= 0) {
+        sphere_force[i] = f;
+        sphere_torque[i] = tq;
+      }
+      if (kick && sphere_body[i] < 0 && !fixed_i) {
+        const Vec3 dv = half_dt * ((1.0 / sphere_mass[i]) * f + gravity), dw = (half_dt / sphere_inertia[i]) * tq;
+        Vec3 v = sphere_velocity[i] + dv, w = sphere_angular_velocity[i] + dw;
         if (drift_next) {  // advance()'s first pass, for the next step
           v += dv;
           w += dw;
-          const Vec3 x = s.position[i] + dt * v;
-          s.position[i] = x;
+          const Vec3 x = sphere_position[i] + dt * v;
+          sphere_position[i] = x;
           next_moved = next_moved || neighbours_.moved_too_far(i, x);
         }
-        s.velocity[i] = v;
-        s.angular_velocity[i] = w;
+        sphere_velocity[i] = v;
+        sphere_angular_velocity[i] = w;
       }
     }
+    buffer.wall_force = std::move(wall_force);
+    buffer.wall_torque = std::move(wall_torque);
+    buffer.wall_contacts = wall_contacts;
 
     // Clumps: total force and torque about the centre from their constituents, then their kick.
     // (Every thread sees the same clump count, so all or none meet at the barrier.)
@@ -561,26 +611,36 @@ void Simulation::build_wall_candidates() {
   // (and walls that will start rotating) are checked against every sphere.
   std::vector<char> always(walls_.size());
   for (std::size_t w = 0; w < walls_.size(); ++w) always[w] = !walls_[w].motion.angular_velocity.isZero(0.0);
-  std::vector<std::vector<WallCandidate>> rows(n);
-#pragma omp parallel for schedule(dynamic, 256) num_threads(threads_) if (n > 4096)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (s.fixed[i]) continue;  // a fixed body feels no walls
-    for (std::size_t w = 0; w < walls_.size(); ++w)
-      for (int e = 0, m = walls::element_count(walls_[w]); e < m; ++e)
-        if (always[w] || walls::closest_contact(walls_[w], e, s.position[i], s.radius[i], skin_))
-          rows[i].push_back({static_cast<std::uint32_t>(w), static_cast<std::uint32_t>(e)});
-  }
-  // A wall no longer near a sphere forgets their contact, so it starts afresh if they meet again.
-  for (std::size_t w = 0; w < walls_.size(); ++w)
-    for (std::size_t i = 0; i < n; ++i)
-      if (std::none_of(rows[i].begin(), rows[i].end(), [w](const WallCandidate& c) { return c.wall == w; }))
-        wall_history_[w][i].clear();
+  // Each thread lists a contiguous block of spheres into its own buffer (no allocation per
+  // sphere), then the blocks are joined in order: the same list whatever the thread count.
+  const int team = n > 4096 ? threads_ : 1;
+  std::vector<std::vector<WallCandidate>> local(static_cast<std::size_t>(team));
   wall_candidate_offsets_.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i)
-    wall_candidate_offsets_[i + 1] = wall_candidate_offsets_[i] + static_cast<std::uint32_t>(rows[i].size());
+#pragma omp parallel num_threads(team)
+  {
+    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num()), parts = local.size();
+    auto& rows = local[t];
+    for (std::size_t i = n * t / parts; i < n * (t + 1) / parts; ++i) {
+      const std::size_t row_start = rows.size();
+      for (std::size_t w = 0; w < walls_.size() && !s.fixed[i]; ++w) {  // a fixed body feels no walls
+        bool near = false;
+        for (int e = 0, m = walls::element_count(walls_[w]); e < m; ++e)
+          if (always[w] || walls::closest_contact(walls_[w], e, s.position[i], s.radius[i], skin_)) {
+            rows.push_back({static_cast<std::uint32_t>(w), static_cast<std::uint32_t>(e)});
+            near = true;
+          }
+        // A wall no longer near a sphere forgets their contact, so it starts afresh if they meet again.
+        if (!near) wall_history_[w][i].clear();
+      }
+      if (s.fixed[i])
+        for (auto& h : wall_history_) h[i].clear();
+      wall_candidate_offsets_[i + 1] = static_cast<std::uint32_t>(rows.size() - row_start);
+    }
+  }
+  std::partial_sum(wall_candidate_offsets_.begin(), wall_candidate_offsets_.end(), wall_candidate_offsets_.begin());
   wall_candidates_.clear();
   wall_candidates_.reserve(wall_candidate_offsets_[n]);
-  for (const auto& row : rows) wall_candidates_.insert(wall_candidates_.end(), row.begin(), row.end());
+  for (const auto& rows : local) wall_candidates_.insert(wall_candidates_.end(), rows.begin(), rows.end());
   wall_candidates_valid_ = true;
 }
 
