@@ -181,8 +181,9 @@ void add(CLI::App& root) {
   auto* sy = g.add_subcommand("synth", "Make measurements with hidden effects switched on, with measurement noise");
   sy->footer("Runs the lab tests with the effects' config overrides and reads their observables: one with simulated "
              "repeats is written as their mean, sd and n (each simulated repeat one physical repeat); a fitted one as "
-             "its value and standard error; one without spread gets noise, sd = --relative-sd x |value|, mean = "
-             "simulated + N(0, sd^2/n), n = --repeats. The file written does not name the effects.");
+             "its value and standard error; one without spread (one repeat) as its value without an sd, so it is not "
+             "counted, unless --relative-sd F > 0 claims one: mean = simulated + N(0, sd^2/n), sd = F x |value|, "
+             "n = --repeats. The file written does not name the effects.");
   sy->add_option("--effect", s.effects, "NAME=VALUE of an effect to switch on (repeatable; none: a control)");
   sy->add_option("--tests", s.tests, "Lab tests to run (default: all)")->delimiter(',');
   sy->add_option("--seed", s.options.seed, "Seed of the simulations and the noise")->capture_default_str();
@@ -192,7 +193,7 @@ void add(CLI::App& root) {
       ->check(CLI::Range(1, 256));
   sy->add_option("--repeats", s.options.repeats, "n of an observable without simulated spread")
       ->capture_default_str()->check(CLI::Range(1, 100000));
-  sy->add_option("--relative-sd", s.options.relative_sd, "sd / |value| where the simulation gives no spread")
+  sy->add_option("--relative-sd", s.options.relative_sd, "sd / |value| claimed where the simulation gives no spread (0: no sd, not counted)")
       ->capture_default_str()->check(CLI::Range(0.0, 10.0));
   sy->add_option("--keep-runs", s.keep_runs, "Keep the lab-test runs in this folder (they name the effects)");
   sy->callback([] { synth(s); });

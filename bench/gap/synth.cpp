@@ -57,8 +57,11 @@ SynthResult synthesise(const SynthOptions& o) {
         m.mean = v.value;
         m.se = *v.standard_error;
         m.se_dof = v.dof;
+      } else if (o.relative_sd == 0.0) {
+        // (c) No spread to take over and none claimed: the mean alone, reported but not counted.
+        m.mean = v.value;
       } else {
-        // (c) No spread to take over: drawn noise of relative_sd over `repeats`.
+        // (c) With a claimed relative sd: drawn noise of it over `repeats`.
         const double sigma = o.relative_sd * std::abs(v.value);
         m.mean = v.value + std::normal_distribution<double>(0.0, 1.0)(noise) * sigma / std::sqrt(double(o.repeats));
         m.sd = sigma;
@@ -77,8 +80,11 @@ std::string synth_header(const SynthOptions& o, const SynthResult& r) {
     << "Simulations: seed " << o.seed << (o.quick ? ", --quick fidelity" : ", default fidelity") << ", tests:";
   for (const auto& [test, result] : r.results) h << ' ' << test;
   h << ".\nNoise: an observable with simulated repeats is their mean, sd and n (each simulated repeat one\n"
-    << "physical repeat); a fitted one is the fit's value and standard error; one without spread is the\n"
-    << "simulated value plus N(0, sd^2 / n), sd = " << o.relative_sd << " x |value|, n = " << o.repeats << ".\n";
+    << "physical repeat); a fitted one is the fit's value and standard error; one without spread is ";
+  if (o.relative_sd == 0.0)
+    h << "the\nsimulated value without an sd (so not counted).\n";
+  else
+    h << "the\nsimulated value plus N(0, sd^2 / n), sd = " << o.relative_sd << " x |value|, n = " << o.repeats << ".\n";
   if (!r.missing.empty()) {
     h << "Observables the virtual tests do not give (so not here):\n";
     for (const auto& m : r.missing) h << "  " << m << '\n';

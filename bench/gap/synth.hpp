@@ -13,12 +13,13 @@
 //       version did, made no-effect controls read rms z 2 (restitution -3.9 at 3 drops).
 //   (b) v is a fitted quantity with a standard error (the rolling slope of eq. 9): mean v,
 //       standard_error and dof of the fit.
-//   (c) v has no spread (one repeat, or R^2 of a fit): mean v + N(0, sigma^2 / n), sigma =
-//       relative_sd |v|, n = `repeats`, written as sd sigma and n. relative_sd defaults to 0.03:
-//       the paper's repose sd over its mean, 0.57 / 26.45 = 2.2 % (Liu et al., cotton stalk DEM
-//       calibration, open access, section 2.4.1), rounded up; n defaults to its 20 repeats. The
-//       simulated value's own error is unknown here, so this is the one case where the file's
-//       uncertainty is a claim rather than a measurement.
+//   (c) v has no spread (one repeat: a single bulk-density pour, R^2 of a fit): by default the file
+//       holds the mean v without an sd, so the diagnosis reports it and does not count it (where.hpp):
+//       the run gives no measure of its own seed-to-seed noise, and a claimed one is a guess. An
+//       earlier default claimed 3 % over n = 20 (0.67 %), while one bulk pour moves 5-10 % from seed
+//       to seed (143-166 kg/m^3 around 157 in the validation suite): most cases then showed a
+//       "density gap" that no effect made. With relative_sd > 0 (`--relative-sd`): mean
+//       v + N(0, sigma^2 / n), sigma = relative_sd |v|, n = `repeats`, written as sd sigma and n.
 // The noise stream of (c) is seeded from the seed and independent of the simulations' streams.
 #include <cstdint>
 #include <filesystem>
@@ -41,7 +42,7 @@ struct SynthOptions {
   bool quick = false;
   int threads = 1;
   int repeats = 20;                ///< n of a synthetic measurement without simulated spread, (c)
-  double relative_sd = 0.03;       ///< sigma / |v| where the simulation gives no spread, (c)
+  double relative_sd = 0.0;        ///< sigma / |v| where the simulation gives no spread, (c); 0: no sd
   std::filesystem::path runs;      ///< where the lab tests write (they name the effect's keys)
   /// Per lab test, `--set` overrides applied before the effects' (the setup both sides share).
   std::map<std::string, std::vector<std::string>> sets;

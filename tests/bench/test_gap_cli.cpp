@@ -1,5 +1,6 @@
 // `calbench gap effects | observables | synth | diagnose` (bench/cli/cmd_gap.cpp).
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -66,6 +67,26 @@ TEST_CASE("gap synth writes a measurement file that does not name its effect, an
   CHECK(mu->sd);
   CHECK(mu->degrees_of_freedom() == Approx(*mu->n - 1.0));
   CHECK(set.find("incline", "slip_angle"));
+
+  // A fitted quantity keeps its fit's se and dof; one without any spread (R^2) is written without
+  // an sd, so it is reported and not counted, unless a relative sd is claimed.
+  const auto rolling = folder.path / "rolling.toml";
+  REQUIRE(run_calbench("gap synth --tests rolling --quick --seed 2 --out \"" + rolling.string() + "\"").status == 0);
+  const auto rolled = gap::read_measurements(rolling);
+  const auto* slope = rolled.find("rolling", "rolling_friction");
+  REQUIRE(slope);
+  CHECK(slope->se);
+  CHECK(slope->se_dof);
+  CHECK(!slope->sd);
+  REQUIRE(rolled.find("rolling", "linearity"));
+  CHECK(!rolled.find("rolling", "linearity")->standard_error());
+  const auto claimed = folder.path / "claimed.toml";
+  REQUIRE(run_calbench("gap synth --tests rolling --quick --seed 2 --relative-sd 0.03 --out \"" + claimed.string() + "\"")
+              .status == 0);
+  const auto* r2 = gap::read_measurements(claimed).find("rolling", "linearity");
+  REQUIRE(r2);
+  CHECK(r2->n == 20);
+  CHECK(*r2->sd == Approx(0.03 * std::abs(rolled.find("rolling", "linearity")->mean)).epsilon(0.01));
 
   const auto control = folder.path / "control.toml";
   REQUIRE(run_calbench("gap synth --tests incline --quick --seed 2 --out \"" + control.string() + "\"").status == 0);
