@@ -60,7 +60,32 @@ nlohmann::json run_or_reuse(const std::string& test, const lab::LabRunOptions& o
       // An unreadable result is not a cache hit; the run below replaces it.
     }
   }
-  return lab::run_lab_test(test, options);
+  // The inputs of this call as a failed run records them, compared as a whole.
+  const nlohmann::json inputs = {{"test", test},
+                                 {"sets", options.sets},
+                                 {"seed", options.seed},
+                                 {"quick", options.quick},
+                                 {"config_file", options.config_file}};
+  const fs::path failed = options.out / "failed.json";
+  if (!options.out.empty() && fs::exists(failed)) {
+    try {
+      const auto f = nlohmann::json::parse(io::read_file(failed));
+      if (f.value("inputs", nlohmann::json()) == inputs)
+        throw std::runtime_error(f.value("error", std::string("failed")) + " (cached: " + failed.string() +
+                                 "; remove it to run again)");
+    } catch (const nlohmann::json::exception&) {
+      // Unreadable: run again below.
+    }
+  }
+  try {
+    return lab::run_lab_test(test, options);
+  } catch (const std::exception& e) {
+    if (!options.out.empty()) {
+      fs::create_directories(options.out);
+      io::write_file_atomically(failed, nlohmann::json({{"inputs", inputs}, {"error", e.what()}}).dump(2) + "\n");
+    }
+    throw;
+  }
 }
 
 std::string observable_key(const std::string& test, const std::string& observable) { return test + "." + observable; }

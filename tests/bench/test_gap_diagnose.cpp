@@ -3,10 +3,14 @@
 // the delta-method standard error, ranking and the verdict. No simulation runs here.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <filesystem>
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "bench/gap/diagnose.hpp"
+#include "bench/lab/lab_test.hpp"
 
 using namespace calbench;
 using namespace calbench::gap;
@@ -56,7 +60,7 @@ Signature linear_signature(const std::string& effect, const std::string& test, E
 
 Comparand comparand(const std::string& test, const std::string& observable, double measured, double measured_se,
                     double simulated, double simulated_se) {
-  return {test, observable, measured, measured_se, simulated, simulated_se};
+  return {test, observable, measured, measured_se, simulated, simulated_se, std::nullopt, std::nullopt};
 }
 
 WhereReport where_with(double implausibility) {
@@ -298,4 +302,27 @@ TEST_CASE("Forward selection keeps an effect only if it still helps once the bet
   std::vector<RankedEffect> flat{assess(wet, {comparand("rolling", "rolling_friction", 0.1105, 0.004, 0.1105, 0.003)})};
   select_forward(flat, signatures);
   CHECK_FALSE(flat.front().selected);
+}
+
+TEST_CASE("A run that failed is remembered with its inputs and not simulated again", "[unit]") {
+  const auto dir = std::filesystem::temp_directory_path() / ("calbench_failed_run_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  lab::LabRunOptions run;
+  run.out = dir / "incline";
+  run.quick = true;
+  run.sets = {"no_such_key=1"};  // the lab test refuses it before simulating anything
+  std::string first;
+  try {
+    run_or_reuse("incline", run);
+  } catch (const std::exception& e) {
+    first = e.what();
+  }
+  REQUIRE_FALSE(first.empty());
+  REQUIRE(std::filesystem::exists(run.out / "failed.json"));
+  // The same inputs: the same message again, marked as cached, without running.
+  CHECK_THROWS_WITH(run_or_reuse("incline", run), Contains(first) && Contains("cached"));
+  // Other inputs are not answered from it.
+  run.seed = 7;
+  CHECK_THROWS_WITH(run_or_reuse("incline", run), !Contains("cached"));
+  std::filesystem::remove_all(dir);
 }
