@@ -356,7 +356,8 @@ ValidationScores score_validation(const std::vector<CaseOutcome>& outcomes, cons
       s.detectable_top1_hits += a == c.effect;
       s.detectable_top2_hits += top2;
     } else {
-      s.undetectable_answered += a != "none";
+      s.undetectable_named += a == c.effect;
+      s.undetectable_misattributed += a != "none" && a != c.effect;
     }
     removed.push_back(o.gap_removed());
   }
@@ -402,7 +403,8 @@ nlohmann::json validation_json(const std::vector<CaseOutcome>& outcomes, const V
             {"top2", s.detectable_top2},
             {"top1_hits", s.detectable_top1_hits},
             {"top2_hits", s.detectable_top2_hits},
-            {"undetectable_answered", s.undetectable_answered},
+            {"undetectable_named", s.undetectable_named},
+            {"undetectable_misattributed", s.undetectable_misattributed},
             {"rule", "detectable = the where-part finds some test implausible (max |z| > 3)"}}},
           {"counts",
            {{"effect_cases", s.effect_cases},
@@ -457,8 +459,8 @@ std::string validation_summary(const std::vector<CaseOutcome>& outcomes, const V
       << "detectable cases (some test implausible) " << s.detectable_cases << ": top-1 "
       << format("%.3f", s.detectable_top1) << " (" << s.detectable_top1_hits << "/" << s.detectable_cases << "), top-2 "
       << format("%.3f", s.detectable_top2) << " (" << s.detectable_top2_hits << "/" << s.detectable_cases << ")\n"
-      << "undetectable cases answered with an effect " << s.undetectable_answered << "/"
-      << s.effect_cases - s.detectable_cases << '\n'
+      << "undetectable cases (" << s.effect_cases - s.detectable_cases << "): named all the same "
+      << s.undetectable_named << ", a wrong effect named " << s.undetectable_misattributed << '\n'
       << "false alarms on controls " << s.false_alarms << "/" << s.controls << '\n'
       << "gap removed by the answer (effect cases): median " << format("%.3f", s.gap_removed_median) << ", mean "
       << format("%.3f", s.gap_removed_mean) << '\n'
@@ -477,15 +479,15 @@ std::string validation_summary(const std::vector<CaseOutcome>& outcomes, const V
     for (const auto& c : s.columns) out << format("%5.0f", s.confusion.at(r).at(c));
     out << '\n';
   }
-  out << "\ncases (answer, score, chi2 before -> after, removed, wall time; undet = no test implausible, so\n"
-         "the effect cannot be named from these data: 'none' is right there, UNDET an answer anyway)\n";
+  out << "\ncases (answer, score, chi2 before -> after, removed, wall time; undet = no test implausible,\n"
+         "so 'none' is a right answer there; UNDET = a wrong effect named there)\n";
   for (const auto& o : outcomes) {
     const auto& c = o.validation_case;
     const std::string a = o.answer();
     const bool undetectable = !c.control() && o.implausible_tests.empty();
     out << (c.control() ? (a == "none" ? "  ok   " : "  ALARM")
             : a == c.effect ? "  hit  "
-            : undetectable  ? (a == "none" ? "  undet" : "  UNDET")
+            : undetectable  ? (a == "none" ? "  undet" : "  UNDET")  // a == effect is a hit above
                             : "  miss ")
         << ' ' << c.id << ": " << a;
     if (!o.ranking.empty()) out << " (top " << o.ranking.front().effect << format(" %.1f", o.ranking.front().score) << ")";

@@ -32,7 +32,10 @@
 // and the same two over the *detectable* cases only, those where the where-part finds some test
 // implausible: a hidden effect that moves no observable past the noise (rolling_model = epsd in
 // the plate tests: steady rolling saturates the EPSD spring at the CDT torque) cannot be named from
-// these data, and "none" is then the right answer, not a miss of the diagnosis; both are reported.
+// these data by max |z|, and "none" is then a right answer, not a miss; yet the ranking pools all
+// observables and may still name the hidden effect (moisture at 0.015 J/m^2 in the small suite:
+// no single test past |z| = 3 with 3 stalks, yet named), which counts as named, and naming a wrong
+// one as a misattribution; all are reported.
 // A confusion matrix (rows: hidden effect, and "control"; columns: the answer, with "none"), false
 // alarms (controls whose answer is not "none"), and per case the gap removed by the answer,
 //   removed = (chi2_before - chi2_after) / chi2_before   (0 when the answer is "none"),
@@ -130,7 +133,9 @@ struct ValidationScores {
   double top1 = 0.0, top2 = 0.0;  ///< shares of effect cases (0 when there are none)
   int detectable_cases = 0, detectable_top1_hits = 0, detectable_top2_hits = 0;
   double detectable_top1 = 0.0, detectable_top2 = 0.0;  ///< shares of the detectable effect cases
-  int undetectable_answered = 0;  ///< undetectable effect cases answered with an effect, not none
+  /// Undetectable effect cases (no test implausible) that the ranking still named correctly, and
+  /// those it named a wrong effect for (a misattribution: "none" was the answer to give).
+  int undetectable_named = 0, undetectable_misattributed = 0;
   std::vector<std::string> rows;     ///< hidden effects in case order, then "control"
   std::vector<std::string> columns;  ///< candidates in catalogue order, then "none"
   std::map<std::string, std::map<std::string, int>> confusion;  ///< rows x columns, every cell present

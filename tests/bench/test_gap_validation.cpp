@@ -96,6 +96,21 @@ TEST_CASE("Top-1, top-2, false alarms and the gap removed are counted over the r
   CHECK(s.gap_removed_n == 3);
   CHECK(s.gap_removed_mean == Approx((0.92 + 0.75 + 0.0) / 3.0));
   CHECK(s.gap_removed_median == Approx(0.75));
+  // None of the hand-made cases has an implausible test: all three are undetectable, the hit among
+  // them named, the wrong answer (size_distribution) a misattribution, "none" neither.
+  CHECK(s.detectable_cases == 0);
+  CHECK(s.undetectable_named == 1);
+  CHECK(s.undetectable_misattributed == 1);
+  auto cases = hand_made();
+  cases[0].implausible_tests = {"incline"};  // tilt_rate's case shows: detectable, and a hit there
+  cases[1].implausible_tests = {"rolling"};
+  const auto d = score_validation(cases, candidates);
+  CHECK(d.detectable_cases == 2);
+  CHECK(d.detectable_top1_hits == 1);
+  CHECK(d.detectable_top1 == Approx(0.5));
+  CHECK(d.detectable_top2_hits == 2);
+  CHECK(d.undetectable_named == 0);
+  CHECK(d.undetectable_misattributed == 0);
 }
 
 TEST_CASE("Top-2 counts the hidden effect only among significant effects, not any second place", "[unit]") {
