@@ -237,7 +237,7 @@ json run_cheap_repose(std::vector<std::string> sets, const std::string& label) {
 // Away from neutral, on the cheap pile: each must move the angle, else its neutral run proves nothing.
 const std::map<std::string, std::string> strong_on_repose{
     {"moisture_cohesion", "0.0075"}, {"size_distribution", "0.95"}, {"image_threshold", "64"},
-    {"camera_tilt", "8"},         {"fill_height", "2.4"},        {"lift_speed", "4"},
+    {"camera_tilt", "3"},         {"fill_height", "2.4"},        {"lift_speed", "4"},
     {"substrate", "none"},        {"fit_band", "0.1"},           {"rolling_model", "epsd"},
     {"shape_level", "1"},         {"aspect_ratio", "2"}};
 
