@@ -425,11 +425,19 @@ void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
 #pragma omp for schedule(static) nowait
     for (std::size_t i = 0; i < n; ++i) {
       Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
-      for (std::size_t b = 0; b < buffer_count; ++b) {
-        if (i < buffer_rows[b].first || i >= buffer_rows[b].second) continue;
-        f += buffer_force[b][i];
-        tq += buffer_torque[b][i];
-        buffer_force[b][i] = buffer_torque[b][i] = Vec3::Zero();
+      if (buffer_count == 1) {
+        // One thread: its buffer is the whole sum (rows it did not write hold +0.0, and +0.0 + x
+        // is x to the bit, so taking it as is gives the sum's numbers without its tests).
+        f = buffer_force[0][i];
+        tq = buffer_torque[0][i];
+        buffer_force[0][i] = buffer_torque[0][i] = Vec3::Zero();
+      } else {
+        for (std::size_t b = 0; b < buffer_count; ++b) {
+          if (i < buffer_rows[b].first || i >= buffer_rows[b].second) continue;
+          f += buffer_force[b][i];
+          tq += buffer_torque[b][i];
+          buffer_force[b][i] = buffer_torque[b][i] = Vec3::Zero();
+        }
       }
       const double ri = sphere_radius[i];
       const bool fixed_i = sphere_fixed[i];

@@ -77,19 +77,20 @@ std::optional<WallContact> closest_contact(const Wall& wall, int element, const 
     const Vec3 radial = rel - axial * cylinder->axis;
     const double rho = radial.norm();
     if (rho == 0.0) return std::nullopt;
-    const Vec3 outward = radial / rho;
     const double clamped_axial = std::clamp(axial, cylinder->axial_min, cylinder->axial_max);
+    const bool beside = clamped_axial == axial;
+    // Beside the wall: distance measured radially; one-sided like an infinite plane, or for a
+    // two-sided shell from whichever side the centre is on. Most candidates of a sphere rain are
+    // near the wall but not touching it: they leave here, before the surface point is made.
+    const bool inside = cylinder->two_sided ? rho < cylinder->radius : cylinder->particles_inside;
+    const double gap = inside ? cylinder->radius - rho : rho - cylinder->radius;
+    if (beside && gap >= radius + margin) return std::nullopt;
+    const Vec3 outward = radial / rho;
     const Vec3 surface = cylinder->axis_point + clamped_axial * cylinder->axis + cylinder->radius * outward;
-    if (clamped_axial == axial) {
-      // Beside the wall: distance measured radially; one-sided like an infinite plane, or for a
-      // two-sided shell from whichever side the centre is on.
-      const bool inside = cylinder->two_sided ? rho < cylinder->radius : cylinder->particles_inside;
-      const double gap = inside ? cylinder->radius - rho : rho - cylinder->radius;
-      if (gap >= radius + margin) return std::nullopt;
+    if (beside)
       found = WallContact{radius - gap, inside ? Vec3(-outward) : outward, surface};
-    } else {
+    else
       found = from_point(p, surface, radius, margin);  // beyond an open end: the rim edge
-    }
   } else {
     const auto& mesh = std::get<TriangleMesh>(wall.shape);
     const auto& tri = mesh.triangles[element];
