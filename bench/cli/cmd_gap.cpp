@@ -218,7 +218,8 @@ void add(CLI::App& root) {
   di->add_option("--results", d.results, "Folder of lab-test outputs, DIR/TEST/result.json, as the baseline (tests without one are not run)");
   di->add_option("--tests", d.tests, "Only these tests")->delimiter(',');
   di->add_flag("--quick", d.quick, "Run everything at the lowest fidelity");
-  di->add_option("--seed", d.seed, "Seed of the baseline and signature runs (confirming runs: seed + 1000)")
+  di->add_option("--seed", d.seed,
+                 "Seed of the signature runs and their neutral twin (baseline: seed + 2000; confirming runs: seed + 1000)")
       ->capture_default_str();
   di->add_option("--threads", d.threads, "OpenMP threads per simulation")->capture_default_str()
       ->check(CLI::Range(1, 256));

@@ -373,6 +373,9 @@ Diagnosis diagnose(const MeasurementSet& measured_in, const DiagnoseOptions& o) 
   d.seed = o.seed;
   d.confirm_seed = o.confirm_seed.value_or(o.seed + 1000);
   if (d.confirm_seed == o.seed) throw std::invalid_argument("gap diagnose: the confirming seed must differ from --seed");
+  d.baseline_seed = o.baseline_seed.value_or(o.seed + 2000);
+  if (d.baseline_seed == o.seed)
+    throw std::invalid_argument("gap diagnose: the baseline seed must differ from --seed (the signatures' seed)");
 
   std::map<std::string, nlohmann::json> neutral;
   for (const auto& t : measured_tests) {
@@ -384,8 +387,8 @@ Diagnosis diagnose(const MeasurementSet& measured_in, const DiagnoseOptions& o) 
     }
     if (!o.run_missing_baseline) continue;
     log("baseline " + t);
-    d.baseline[t] = run_or_reuse(t, run_options(t, setup_sets(t), o.runs / "baseline" / t, o.seed));
-    neutral[t] = d.baseline[t];
+    // Its own seed: the signatures' neutral twin (seed) is run below, as for a given baseline.
+    d.baseline[t] = run_or_reuse(t, run_options(t, setup_sets(t), o.runs / "baseline" / t, d.baseline_seed));
   }
   d.where = locate_gap(measured, d.baseline);
   d.counted = comparands(d.where);
@@ -394,8 +397,9 @@ Diagnosis diagnose(const MeasurementSet& measured_in, const DiagnoseOptions& o) 
   std::vector<std::string> counted_tests;
   for (const auto& c : d.counted)
     if (std::find(counted_tests.begin(), counted_tests.end(), c.test) == counted_tests.end()) counted_tests.push_back(c.test);
-  // A baseline given rather than run at this seed (a campaign's verification runs) has no
-  // same-seed twin for the signatures' differences: run one.
+  // The signatures' differences are taken from a neutral twin at their own seed, never from the
+  // baseline (run at baseline_seed, or given: a campaign's verification runs) unless a given one
+  // came from exactly that run.
   std::set<std::string> touched;
   for (const auto* e : candidates)
     for (const auto& t : e->tests)
@@ -561,6 +565,7 @@ nlohmann::json diagnosis_json(const Diagnosis& d) {
   j["gap_before"] = total_json(d.gap_before);
   j["seed"] = d.seed;
   j["confirm_seed"] = d.confirm_seed;
+  j["baseline_seed"] = d.baseline_seed;
   j["significant_score"] = significant_score;
   j["score"] = "delta AIC = chi2_before - chi2_after - 2 (one extra parameter); explains above 0, significant above 10";
   return j;

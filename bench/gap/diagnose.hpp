@@ -7,8 +7,15 @@
 //    in where.hpp); with z_i the normal score of t_i = (y_i - s_i) / sqrt(se_meas,i^2 + se_sim,i^2)
 //    at its Welch degrees of freedom (where.hpp),
 //      chi2 = sum z_i^2,   rms_z = sqrt(chi2 / n).
+//    The baseline runs at its own seed (baseline_seed, default seed + 2000), not the signatures'.
 // 2. Signatures (bench/gap/signature.hpp): each candidate effect's tests run at a few values of its
-//    parameter with the baseline's seed.
+//    parameter with `seed`, their changes taken from a neutral run at that same seed (common random
+//    numbers: an effect that only re-measures, like image_threshold, then changes nothing but the
+//    measurement). That neutral twin is not the baseline: with one run as both, the residuals
+//    (measured - baseline) and every signature (probe - baseline) carried the baseline's own scatter
+//    with one sign, and the effect whose probes scatter most "explained" it. Measured in the full
+//    validation suite (sixth session): a control falsely named fill_height (score 21.2) by moving the
+//    +X and +Y views' angles in opposite directions, which no fill height can do.
 // 3. Re-calibration with the effect's parameter free: the predicted simulated value of each
 //    observable at theta is the baseline's plus the signature's change from its neutral value,
 //      s_i(theta) = s_i + [g_i(theta) - g_i(neutral)],   g_i piecewise linear (signature.hpp),
@@ -148,8 +155,9 @@ struct DiagnoseOptions {
   std::vector<std::string> effects;
   std::vector<std::string> tests;    ///< only these measured tests (empty: every measured one)
   int confirm = 2;                   ///< confirming runs for the top K effects (0: none)
-  std::uint64_t seed = 1;            ///< baseline and signatures
+  std::uint64_t seed = 1;            ///< signatures and their neutral twin
   std::optional<std::uint64_t> confirm_seed;  ///< default: seed + 1000
+  std::optional<std::uint64_t> baseline_seed; ///< the baseline run's (residuals); default: seed + 2000
   bool quick = false;
   int threads = 1;
   std::vector<double> fractions{1.0 / 3.0, 1.0};  ///< probe rule of signature.hpp
@@ -176,7 +184,7 @@ struct Diagnosis {
   std::vector<Signature> signatures;
   std::vector<RankedEffect> ranking;  ///< ranked
   std::string verdict;
-  std::uint64_t seed = 1, confirm_seed = 1001;
+  std::uint64_t seed = 1, confirm_seed = 1001, baseline_seed = 2001;
 };
 
 /// `--set TEST:KEY=VALUE` arguments into per-test overrides (DiagnoseOptions::sets); throws
