@@ -97,6 +97,15 @@ TEST_CASE("A tilt rate hidden in synthetic incline and rolling data ranks first 
   CHECK(j["signatures"]["tilt_rate"]["tests"] == nlohmann::json::array({"incline"}));
   CHECK(j["signatures"]["tilt_rate"]["probes"].size() == 5);  // neutral, x1/4, x4^(-1/3), x4^(1/3), x4
   CHECK(fs::exists(folder.path / "runs" / "signature" / "tilt_rate" / "4" / "incline" / "result.json"));
+  // The residuals' baseline and the signatures' neutral twin are different runs: sharing one put the
+  // baseline's scatter into every signature (the full validation suite's false alarm).
+  CHECK(j["seed"] == 1);
+  CHECK(j["baseline_seed"] == 2001);
+  const auto seed_of = [&](const char* kind) {
+    return nlohmann::json::parse(calbench::io::read_file(folder.path / "runs" / kind / "incline" / "result.json"))["seed"];
+  };
+  CHECK(seed_of("baseline") == 2001);
+  CHECK(seed_of("neutral") == 1);
 
   // Every run is in the cache now: the same command again gives the same numbers without simulating.
   const auto start = std::chrono::steady_clock::now();
