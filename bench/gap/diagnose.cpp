@@ -374,8 +374,8 @@ Diagnosis diagnose(const MeasurementSet& measured_in, const DiagnoseOptions& o) 
   d.confirm_seed = o.confirm_seed.value_or(o.seed + 1000);
   if (d.confirm_seed == o.seed) throw std::invalid_argument("gap diagnose: the confirming seed must differ from --seed");
   d.baseline_seed = o.baseline_seed.value_or(o.seed + 2000);
-  if (d.baseline_seed == o.seed)
-    throw std::invalid_argument("gap diagnose: the baseline seed must differ from --seed (the signatures' seed)");
+  if (d.baseline_seed == o.seed || d.baseline_seed == d.confirm_seed)
+    throw std::invalid_argument("gap diagnose: the baseline seed must differ from --seed (the signatures') and the confirming seed");
 
   std::map<std::string, nlohmann::json> neutral;
   for (const auto& t : measured_tests) {
