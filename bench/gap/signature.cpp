@@ -90,6 +90,8 @@ nlohmann::json run_or_reuse(const std::string& test, const lab::LabRunOptions& o
 
 std::string observable_key(const std::string& test, const std::string& observable) { return test + "." + observable; }
 
+bool remeasures(const Effect& effect, const std::string& test) { return effect.stage == "observation" && test == "repose"; }
+
 bool is_factor(const EffectParameter& p) {
   return !p.is_choice() && p.unit == "1" && std::get<double>(p.neutral) == 1.0 && p.low > 0.0;
 }
@@ -196,6 +198,7 @@ Signature measure_signature(const Effect& effect, const std::vector<std::string>
     for (const double v : numbers) values.emplace_back(v);
   }
 
+  std::map<std::string, fs::path> neutral_folders;  // of the neutral probe's runs, by test
   for (std::size_t k = 0; k < values.size(); ++k) {
     SignatureProbe probe;
     probe.value = values[k];
@@ -207,6 +210,8 @@ Signature measure_signature(const Effect& effect, const std::vector<std::string>
       } else {
         lab::LabRunOptions run;
         run.sets = probe_sets(effect, values[k], test, o);
+        if (k > 0 && remeasures(effect, test) && neutral_folders.count(test))
+          run.sets.push_back(assign("measurement.piles_from", neutral_folders[test].string()));
         if (const auto c = o.config_files.find(test); c != o.config_files.end()) run.config_file = c->second;
         run.out = o.runs / "signature" / effect.name / value_folder(values[k]) / test;
         run.seed = o.seed;
@@ -222,6 +227,8 @@ Signature measure_signature(const Effect& effect, const std::vector<std::string>
           continue;
         }
       }
+      if (k == 0 && result.contains("out") && result["out"].is_string())
+        neutral_folders[test] = fs::absolute(result["out"].get<std::string>());
       for (auto& [key, v] : scalar_observables(result)) probe.observables[key] = std::move(v);
     }
     s.probes.push_back(std::move(probe));

@@ -46,6 +46,13 @@ namespace calbench::gap {
 /// without simulating: a validation suite otherwise re-ran every failing probe in every case.
 nlohmann::json run_or_reuse(const std::string& test, const lab::LabRunOptions& options);
 
+/// True when `effect`'s probes of `test` re-measure the neutral probe's simulated state instead of
+/// simulating again: an observation effect on the repose test, whose photographs are taken again of
+/// the neutral run's piles (measurement.piles_from, bench/lab/repose.hpp). Exactly what common random
+/// numbers gave before (same seed, same piles), at the cost of the images alone: at default
+/// fidelity a 5-pile probe is ~15 min of CPU, its re-measurement seconds.
+bool remeasures(const Effect& effect, const std::string& test);
+
 /// The key of an observable in a signature: "test.observable".
 std::string observable_key(const std::string& test, const std::string& observable);
 

@@ -165,6 +165,9 @@ nlohmann::json run_lab_test(const std::string& name, const LabRunOptions& option
   context.quick = options.quick;
   context.threads = options.threads;
   context.show_progress = options.show_progress;
+  context.config_sources = {"embedded:" + test.default_config};
+  if (!options.config_file.empty()) context.config_sources.push_back(options.config_file);
+  context.sets = options.sets;
   std::filesystem::create_directories(context.out);
   // A result from an earlier run stays until this one has a result to put in its place.
   const config::Table root = document.root();
@@ -195,8 +198,7 @@ nlohmann::json run_lab_test(const std::string& name, const LabRunOptions& option
   j["threads"] = options.threads;
   j["version"] = calbench::version;
   j["wall_seconds"] = wall;
-  j["config_sources"] = nlohmann::json::array({"embedded:" + test.default_config});
-  if (!options.config_file.empty()) j["config_sources"].push_back(options.config_file);
+  j["config_sources"] = context.config_sources;
   j["sets"] = options.sets;
   j["artefacts"] = context.artefacts;
   j["out"] = context.out.string();

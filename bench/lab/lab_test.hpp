@@ -44,6 +44,10 @@ struct RunContext {
   bool quick = false;         ///< lowest fidelity (for tests and previews): fewer repeats, coarser particles
   int threads = 1;            ///< OpenMP threads for the simulations
   bool show_progress = true;
+  /// What defined this run's config, as result.json records them: the default's and the user's
+  /// file ("embedded:lab/NAME.toml", then --config's) and the --set overrides in order. A test that
+  /// re-measures an earlier run's state (repose's measurement.piles_from) checks that run's against these.
+  std::vector<std::string> config_sources, sets;
   std::vector<std::string> artefacts;  ///< files written so far, relative to out
   /// Call once the whole config has been read (before the long part): rejects unknown keys now
   /// rather than after minutes of simulation.

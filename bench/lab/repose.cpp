@@ -10,11 +10,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "bench/io/files.hpp"
 #include "bench/paper/paper_data.hpp"
 #include "bench/particle/stalk_template.hpp"
 #include "dem/contact/contact_law.hpp"
 #include "dem/integrate/time_step.hpp"
 #include "dem/particles/insertion.hpp"
+#include "calibration/table/data_table.hpp"
 #include "dem/simulation.hpp"
 
 namespace calbench::lab::repose {
@@ -277,7 +279,62 @@ Setup read_setup(const config::Table& c) {
   s.bin_width = m.number_in("bin_width", 1e-5, 0.1);
   s.threshold =
       imaging::Threshold::parse(m.string("threshold", "otsu"), m.where("threshold") + ": key 'measurement.threshold'");
+  s.piles_from = m.string("piles_from", "");
+  s.piles_from_where = m.where("piles_from");
   return s;
+}
+
+SimulationOutcome load_outcome(const std::filesystem::path& folder, const std::string& suffix,
+                               const nlohmann::json& repeat) {
+  SimulationOutcome out;
+  const auto spheres_file = folder / ("spheres" + suffix + ".csv");
+  if (!std::filesystem::exists(spheres_file))
+    throw std::invalid_argument(spheres_file.string() + ": no such file (the pile of the run to re-measure)");
+  const auto spheres = calibration::DataTable::read(spheres_file);
+  const auto x = spheres.numeric_column("x_m"), y = spheres.numeric_column("y_m"), z = spheres.numeric_column("z_m"),
+             r = spheres.numeric_column("radius_m"), chassis = spheres.numeric_column("chassis");
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    PileSphere p;
+    p.sphere.centre = {x[i], y[i], z[i]};
+    p.sphere.radius = r[i];
+    p.chassis = chassis[i] != 0.0;
+    out.spheres.push_back(p);
+  }
+  const auto series_file = folder / ("series" + suffix + ".csv");
+  if (!std::filesystem::exists(series_file))
+    throw std::invalid_argument(series_file.string() + ": no such file (the series of the run to re-measure)");
+  const auto series = calibration::DataTable::read(series_file);
+  const auto time = series.numeric_column("time_s"), stalks = series.numeric_column("stalks"),
+             energy = series.numeric_column("kinetic_energy_J"), speed = series.numeric_column("rms_speed_m_per_s"),
+             lift = series.numeric_column("lift_m");
+  const std::size_t phase = series.column_index("phase");
+  for (std::size_t i = 0; i < series.rows(); ++i) {
+    const auto k = static_cast<Eigen::Index>(i);
+    out.series.push_back({time[k], series.cell(i, phase), static_cast<std::size_t>(stalks[k]), energy[k], speed[k], lift[k]});
+  }
+  try {
+    out.stalks_inserted = repeat.at("stalks_inserted").get<std::size_t>();
+    out.stalks_removed = repeat.at("stalks_removed").get<std::size_t>();
+    out.chassis_stalks = repeat.at("chassis_stalks").get<std::size_t>();
+    out.spheres_per_stalk_max = repeat.at("spheres_per_stalk").get<std::size_t>();
+    out.pile_spheres = repeat.at("pile_spheres").get<std::size_t>();
+    out.chassis_spheres = repeat.at("chassis_spheres").get<std::size_t>();
+    out.chassis_coverage = repeat.at("chassis_coverage").get<double>();
+    out.chassis_top = repeat.at("chassis_top_m").get<double>();
+    out.time_step = repeat.at("time_step_s").get<double>();
+    out.rayleigh_time = repeat.at("rayleigh_time_s").get<double>();
+    out.settle_end = repeat.at("settle_end_s").get<double>();
+    out.cleared_time = repeat.at("cylinder_cleared_s").get<double>();
+    out.end_time = repeat.at("end_s").get<double>();
+    out.at_rest = repeat.at("at_rest").get<bool>();
+    out.final_rms_speed = repeat.at("final_rms_speed_m_per_s").get<double>();
+    out.steps = repeat.at("steps").get<std::uint64_t>();
+    out.neighbour_list_builds = repeat.at("neighbour_list_builds").get<std::size_t>();
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument((folder / "result.json").string() + ": details.repeats entry of " + spheres_file.filename().string() +
+                                ": " + e.what());
+  }
+  return out;
 }
 
 SimulationOutcome simulate(const Setup& setup, std::uint64_t seed, int threads,

@@ -10,10 +10,13 @@
 //
 // Config: data/lab/repose.toml. `calbench run repose` registers it (repose.cpp).
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "bench/config/strict_toml.hpp"
 #include "dem/material/material.hpp"
@@ -65,6 +68,13 @@ struct Setup {
   int sectors = 8;
   double bin_width = 0.002;
   int repeats = 1;
+  /// measurement.piles_from: the folder of an earlier repose run whose piles are photographed and
+  /// measured again instead of simulated ("" simulates). That run must have simulated exactly what
+  /// this config asks for (its seed, fidelity, config files and every --set outside [views] and
+  /// [measurement] the same; repose_run.cpp checks): only the cameras and the image rule may
+  /// differ. The observation effects of the gap diagnosis (bench/gap/) probe this way.
+  std::string piles_from;
+  std::string piles_from_where;  ///< where the key was set, for errors
 };
 
 /// Reads the whole config (strictly: ranges named in errors); materials from Table 1 of the paper.
@@ -103,6 +113,14 @@ struct SimulationOutcome {
   std::size_t neighbour_list_builds = 0;
   double wall_seconds = 0.0;
 };
+
+/// The final state of repeat `repeat` (its entry of details.repeats) of an earlier run in `folder`,
+/// as simulate() gave it: the spheres from spheres<suffix>.csv (written with 17 digits, so a
+/// re-measured pile renders exactly as the original), the series from series<suffix>.csv and the
+/// counts and times from the entry. Throws std::invalid_argument naming the file for a missing or
+/// malformed one.
+SimulationOutcome load_outcome(const std::filesystem::path& folder, const std::string& suffix,
+                               const nlohmann::json& repeat);
 
 /// Runs one repeat. `progress(fraction, detail)` is called now and then.
 SimulationOutcome simulate(const Setup& setup, std::uint64_t seed, int threads,

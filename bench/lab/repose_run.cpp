@@ -1,14 +1,16 @@
 // `calbench run repose`: the cylinder-lifting test of section 2.4 [Liu et al., cotton stalk DEM
 // calibration, open access], the simulation in repose.cpp, the photographs and the result here.
 #include <cctype>
-#include <map>
 #include <cstdio>
+#include <iomanip>
+#include <map>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "bench/io/files.hpp"
 #include "bench/lab/lab_test.hpp"
 #include "bench/lab/repose.hpp"
 #include "bench/paper/paper_data.hpp"
@@ -40,9 +42,52 @@ nlohmann::json summary_with_note(const std::vector<double>& samples, const std::
   return j;
 }
 
+// The overrides that decide the simulation: all but those of [views] and [measurement].
+std::vector<std::string> simulation_sets(const std::vector<std::string>& sets) {
+  std::vector<std::string> out;
+  for (const auto& s : sets)
+    if (s.rfind("views.", 0) != 0 && s.rfind("measurement.", 0) != 0) out.push_back(s);
+  return out;
+}
+
+// The result.json of the run measurement.piles_from names, after checking that it simulated what
+// this config asks for: a pile from another simulation would be measured as if it were this one's.
+nlohmann::json piles_source(const repose::Setup& setup, const RunContext& ctx) {
+  namespace fs = std::filesystem;
+  const std::string key = setup.piles_from_where + ": key 'measurement.piles_from'";
+  const fs::path file = fs::path(setup.piles_from) / "result.json";
+  if (!fs::exists(file))
+    throw std::invalid_argument(key + ": expected the folder of an earlier repose run, but " + file.string() +
+                                " does not exist");
+  nlohmann::json r;
+  try {
+    r = nlohmann::json::parse(io::read_file(file));
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(key + ": " + file.string() + " is not JSON: " + e.what());
+  }
+  auto differs = [&](const std::string& what, const nlohmann::json& theirs, const nlohmann::json& ours) {
+    throw std::invalid_argument(key + ": " + file.string() + " simulated another pile: its " + what + ": " +
+                                theirs.dump() + ", this run's: " + ours.dump() +
+                                " (only [views] and [measurement] may differ)");
+  };
+  if (r.value("test", "") != "repose") differs("test", r.value("test", nlohmann::json()), "repose");
+  if (r.value("seed", nlohmann::json()) != nlohmann::json(ctx.seed)) differs("seed", r.value("seed", nlohmann::json()), ctx.seed);
+  if (r.value("quick", nlohmann::json()) != nlohmann::json(ctx.quick))
+    differs("quick", r.value("quick", nlohmann::json()), ctx.quick);
+  if (r.value("config_sources", nlohmann::json()) != nlohmann::json(ctx.config_sources))
+    differs("config_sources", r.value("config_sources", nlohmann::json()), ctx.config_sources);
+  const auto theirs = simulation_sets(r.value("sets", std::vector<std::string>{}));
+  if (theirs != simulation_sets(ctx.sets)) differs("--set overrides outside [views] and [measurement]", theirs, simulation_sets(ctx.sets));
+  const auto repeats = r.value("details", nlohmann::json::object()).value("repeats", nlohmann::json::array());
+  if (!repeats.is_array() || static_cast<int>(repeats.size()) != setup.repeats)
+    differs("number of repeats", repeats.is_array() ? repeats.size() : 0, setup.repeats);
+  return r;
+}
+
 LabResult run(const config::Table& config, RunContext& ctx) {
   const repose::Setup setup = repose::read_setup(config);
   ctx.config_read();
+  const nlohmann::json source = setup.piles_from.empty() ? nlohmann::json() : piles_source(setup, ctx);
   const auto paper = paper::load_paper_data();
 
   LabResult result;
@@ -79,7 +124,8 @@ LabResult run(const config::Table& config, RunContext& ctx) {
       {"total_time", setup.total_time},
       {"rest_speed", setup.rest_speed},
       {"rest_ends_phases", setup.rest_ends_phases},
-      {"repeats", setup.repeats}};
+      {"repeats", setup.repeats},
+      {"piles_from", setup.piles_from}};
 
   imaging::ReposeImageOptions options;
   options.polarity = imaging::Polarity::dark;
@@ -95,8 +141,10 @@ LabResult run(const config::Table& config, RunContext& ctx) {
     const std::string suffix = setup.repeats > 1 ? "_r" + std::to_string(k + 1) : "";
     Progress bar("repose" + (setup.repeats > 1 ? " " + std::to_string(k + 1) + "/" + std::to_string(setup.repeats) : ""),
                  ctx.show_progress);
-    const auto outcome = repose::simulate(setup, seed, ctx.threads,
-                                          [&](double f, const std::string& d) { bar.update(f, d); });
+    const auto outcome =
+        source.is_null()
+            ? repose::simulate(setup, seed, ctx.threads, [&](double f, const std::string& d) { bar.update(f, d); })
+            : repose::load_outcome(setup.piles_from, suffix, source["details"]["repeats"][static_cast<std::size_t>(k)]);
     bar.finish();
 
     std::ostringstream series;
@@ -114,7 +162,8 @@ LabResult run(const config::Table& config, RunContext& ctx) {
                "'' using 1:($6*1000) skip 1 axes x1y2 with lines lw 2 dt 2 title 'lift'");
 
     std::ostringstream pile_csv;
-    pile_csv << "x_m,y_m,z_m,radius_m,chassis\n";
+    // 17 digits: the state read back by measurement.piles_from renders exactly as this one.
+    pile_csv << std::setprecision(17) << "x_m,y_m,z_m,radius_m,chassis\n";
     std::vector<imaging::render::Sphere> all, pile;
     for (const auto& s : outcome.spheres) {
       all.push_back(s.sphere);
@@ -243,7 +292,8 @@ LabResult run(const config::Table& config, RunContext& ctx) {
          {"final_rms_speed_m_per_s", outcome.final_rms_speed},
          {"steps", outcome.steps},
          {"neighbour_list_builds", outcome.neighbour_list_builds},
-         {"simulation_wall_seconds", outcome.wall_seconds}});
+         {"simulation_wall_seconds", outcome.wall_seconds},
+         {"piles_from", setup.piles_from.empty() ? nlohmann::json(nullptr) : nlohmann::json(setup.piles_from)}});
   }
 
   result.details = {

@@ -10,6 +10,8 @@
 #include <string>
 
 #include "bench/gap/effect.hpp"
+#include "bench/gap/signature.hpp"
+#include "bench/io/files.hpp"
 #include "bench/lab/lab_test.hpp"
 #include "bench/particle/stalk_template.hpp"
 #include "tests/support/run_command.hpp"
@@ -282,4 +284,98 @@ TEST_CASE("Every effect on the repose test alone at its neutral value reproduces
     const auto sets = gap::effect_overrides("repose", true, {{&e, e.parameter.neutral}});
     CHECK(comparable(run_quick("repose", sets, e.name + "-neutral")) == comparable(base));
   }
+}
+
+TEST_CASE("Re-measuring a repose run's piles gives what simulating them again gives, and refuses another "
+          "simulation's piles",
+          "[physics]") {
+  static test::TemporaryFolder folder;
+  auto cheap = [](std::vector<std::string> sets) {
+    sets.insert(sets.begin(), cheap_repose.begin(), cheap_repose.end());
+    return sets;
+  };
+  lab::LabRunOptions o;
+  o.quick = true;
+  o.seed = 5;
+  o.show_progress = false;
+  o.sets = cheap({});
+  o.out = folder.path / "simulated";
+  const json simulated = lab::run_lab_test("repose", o);
+  auto without_source = [](json r) {
+    for (auto& rep : r["details"]["repeats"]) rep.erase("piles_from");
+    return comparable(r);
+  };
+  lab::LabRunOptions again = o;
+  again.out = folder.path / "re-measured";
+  again.sets.push_back(gap::assign("measurement.piles_from", o.out.string()));
+  const json remeasured = lab::run_lab_test("repose", again);
+  CHECK(remeasured["inputs"]["piles_from"] == o.out.string());
+  CHECK(remeasured["details"]["repeats"][0]["piles_from"] == o.out.string());
+  CHECK(without_source(remeasured) == without_source(simulated));
+
+  // An observation effect away from neutral: the re-measured pile reads what a new simulation at
+  // the same seed with the effect on reads.
+  const auto& threshold = gap::find_effect("image_threshold");
+  const auto at64 = gap::effect_overrides("repose", true, {{&threshold, gap::parse_effect_value(threshold, "64")}});
+  lab::LabRunOptions effect_simulated = o, effect_remeasured = again;
+  effect_simulated.out = folder.path / "64-simulated";
+  effect_remeasured.out = folder.path / "64-re-measured";
+  for (const auto& s : at64) {
+    effect_simulated.sets.push_back(s);
+    effect_remeasured.sets.push_back(s);
+  }
+  const json a = lab::run_lab_test("repose", effect_simulated), b = lab::run_lab_test("repose", effect_remeasured);
+  CHECK(a["samples"] != simulated["samples"]);
+  CHECK(without_source(b) == without_source(a));
+
+  // Piles of another simulation (another stalk count, another seed) are refused by name.
+  lab::LabRunOptions other = again;
+  other.out = folder.path / "other";
+  other.sets.push_back("particles.count=119");
+  CHECK_THROWS_WITH(lab::run_lab_test("repose", other),
+                    Contains("measurement.piles_from") && Contains("particles.count=119") && Contains("simulated another pile"));
+  other = again;
+  other.out = folder.path / "other-seed";
+  other.seed = 6;
+  CHECK_THROWS_WITH(lab::run_lab_test("repose", other), Contains("seed") && Contains("simulated another pile"));
+  other = again;
+  other.sets.back() = gap::assign("measurement.piles_from", (folder.path / "missing").string());
+  CHECK_THROWS_WITH(lab::run_lab_test("repose", other), Contains("measurement.piles_from") && Contains("does not exist"));
+}
+
+TEST_CASE("An observation effect's repose probes re-measure the neutral probe's piles; other effects simulate",
+          "[physics]") {
+  static test::TemporaryFolder folder;
+  gap::SignatureRunOptions o;
+  o.runs = folder.path;
+  o.seed = 5;
+  o.quick = true;
+  o.sets["repose"] = cheap_repose;
+  const auto signature = gap::measure_signature(gap::find_effect("fit_band"), {"repose"}, o);
+  REQUIRE(signature.probes.size() == 5);
+  const auto neutral = std::filesystem::absolute(folder.path / "signature" / "fit_band" / "0" / "repose");
+  const auto read = [](const std::filesystem::path& f) { return json::parse(io::read_file(f)); };
+  CHECK(read(neutral / "result.json")["inputs"]["piles_from"] == "");
+  // A probe the images cannot measure (at -0.1 the cheap pile's toe band reaches the frame's edge) is
+  // rejected, its failed.json naming the re-measurement among its inputs; at least two are measured.
+  const std::string source = gap::assign("measurement.piles_from", neutral.string());
+  int measured = 0;
+  for (std::size_t k = 1; k < signature.probes.size(); ++k) {
+    const auto dir = folder.path / "signature" / "fit_band" / gap::value_folder(signature.probes[k].value) / "repose";
+    INFO(dir);
+    if (signature.probes[k].rejected.empty()) {
+      CHECK(read(dir / "result.json")["inputs"]["piles_from"] == neutral.string());
+      CHECK(signature.probes[k].observables.at("repose.angle").value !=
+            signature.probes[0].observables.at("repose.angle").value);
+      ++measured;
+    } else {
+      const auto sets = read(dir / "failed.json")["inputs"]["sets"].get<std::vector<std::string>>();
+      CHECK(std::find(sets.begin(), sets.end(), source) != sets.end());
+    }
+  }
+  CHECK(measured >= 2);
+  CHECK(gap::remeasures(gap::find_effect("camera_tilt"), "repose"));
+  CHECK(gap::remeasures(gap::find_effect("image_threshold"), "repose"));
+  CHECK_FALSE(gap::remeasures(gap::find_effect("image_threshold"), "restitution"));
+  CHECK_FALSE(gap::remeasures(gap::find_effect("fill_height"), "repose"));
 }
