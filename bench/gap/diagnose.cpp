@@ -92,6 +92,7 @@ void replace_with_result(std::vector<Comparand>& cs, const std::string& test, co
         c.simulated = o.value->value;
         c.simulated_se = o.value->standard_error;
         c.simulated_dof = o.value->dof;
+        c.shift_se = 0.0;
         found = true;
       }
     if (!found) missing.push_back(observable_key(c.test, c.observable));
@@ -139,8 +140,9 @@ GapTotal total_gap(const std::vector<Comparand>& cs) {
   for (const auto& c : cs) {
     const double z = c.z();
     t.chi2 += z * z;
-    const double d = 2.0 * z * normal_score_slope(c.t(), c.dof()) * c.simulated_se.value_or(0.0) / c.sigma();
-    variance += d * d;
+    const double d = 2.0 * z * normal_score_slope(c.t(), c.dof()) / c.sigma();
+    const double se = c.simulated_se.value_or(0.0);
+    variance += d * d * (se * se + c.shift_se * c.shift_se);
   }
   t.n = static_cast<int>(cs.size());
   t.se = std::sqrt(variance);
@@ -158,6 +160,7 @@ std::vector<Comparand> predict(const Signature& s, const std::vector<Comparand>&
     const auto neutral = interpolate(s, key, s.parameter.neutral);
     if (!at || !neutral) continue;
     c.simulated += at->value - neutral->value;
+    if (const auto shift = shift_standard_error(s, key, theta)) c.shift_se = std::hypot(c.shift_se, *shift);
     // The se moves by the signature's change too, so theta = neutral gives the baseline back exactly.
     if (at->standard_error && neutral->standard_error)
       c.simulated_se = std::max(0.0, c.simulated_se.value_or(0.0) + *at->standard_error - *neutral->standard_error);

@@ -40,9 +40,16 @@
 // 6. How far: z before and after per observable, and the totals before and after with the
 //    replicate standard error of chi2 by the delta method on the simulated values' standard errors
 //    (the measurement is held fixed: this is the uncertainty from the simulations),
-//      se(chi2) = sqrt(sum_i (2 z_i z'_i se_sim,i / sigma_i)^2),   sigma_i = sqrt(se_meas,i^2 + se_sim,i^2),
-//    z'_i = dz/dt at t_i (1 for normal t),
-//    and se(rms_z) = se(chi2) / (2 n rms_z).
+//      se(chi2) = sqrt(sum_i (2 z_i z'_i / sigma_i)^2 (se_sim,i^2 + se_shift,i^2)),
+//      sigma_i = sqrt(se_meas,i^2 + se_sim,i^2),
+//    z'_i = dz/dt at t_i (1 for normal t), and se(rms_z) = se(chi2) / (2 n rms_z). se_shift,i is the
+//    replicate se of a predicted (unconfirmed) value's signature change (signature.hpp
+//    shift_standard_error: paired over same-seed repeats where the probes have them), 0 for a value
+//    a run gave: a predicted gap_after is as uncertain as the probes it is read from. It is kept out
+//    of sigma_i, so it cannot lower chi2_after: an effect with noisy probes would otherwise "explain"
+//    a gap by widening its own error bars (with a large gap, dividing z^2 by (1 + se_shift^2 /
+//    sigma^2) is worth more than any fitted shift), and the score would reward noise. The
+//    confirming run is what takes the probes' noise out of the score.
 // 7. Selection beyond the best: when the gap is large, an effect that moves the same observables
 //    only a little can still score far above 10 on its own (it takes a bite out of a chi2 of
 //    thousands), though it adds nothing once the best one is in. So effects are selected forward
@@ -83,6 +90,10 @@ struct Comparand {
   double simulated = 0.0;
   std::optional<double> simulated_se;
   std::optional<double> measured_dof, simulated_dof;  ///< of each se (where.hpp); nullopt: exact
+  /// The replicate se of the signature changes predict() added to `simulated` (signature.hpp
+  /// shift_standard_error; several in quadrature); 0 for a simulated value. Counted in the se of the
+  /// total (method 6), not in sigma: see there.
+  double shift_se = 0.0;
   double sigma() const;  ///< sqrt(se_meas^2 + se_sim^2)
   double t() const;      ///< (measured - simulated) / sigma
   std::optional<double> dof() const;  ///< Welch's, of t

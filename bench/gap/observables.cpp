@@ -29,6 +29,7 @@ std::optional<SimulatedValue> of_samples(const std::vector<double>& v, const std
   SimulatedValue out;
   out.n = static_cast<int>(v.size());
   out.value = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+  out.samples = v;
   out.source = source;
   if (v.size() > 1) {
     double ss = 0.0;
@@ -202,6 +203,11 @@ std::optional<SimulatedValue> from_summary(const json& s, const std::string& sou
   else if (out.sd && out.n > 0)
     out.standard_error = *out.sd / std::sqrt(static_cast<double>(out.n));
   if (out.standard_error && out.sd && out.n > 1) out.dof = out.n - 1;
+  if (const auto it = s.find("samples"); it != s.end() && it->is_array() && static_cast<int>(it->size()) == out.n) {
+    for (const auto& x : *it)
+      if (x.is_number()) out.samples.push_back(x.get<double>());
+    if (static_cast<int>(out.samples.size()) != out.n) out.samples.clear();
+  }
   out.source = source;
   return out;
 }

@@ -26,6 +26,10 @@ struct SimulatedValue {
   /// Degrees of freedom of `standard_error`: n - 1 over repeats, n - 2 for a straight-line fit's
   /// coefficient; absent when unknown (where.hpp then treats the se as exact).
   std::optional<double> dof;
+  /// The per-repeat values `value` is the mean of, in repeat order, where the run gives them (a fit's
+  /// coefficient has none). Repeat k of two runs at one seed shares its random numbers, so the
+  /// difference of two such runs has the standard error of the paired differences (signature.hpp).
+  std::vector<double> samples;
   std::string source;                    ///< where in result.json, e.g. "details.fit.intercept"
 };
 

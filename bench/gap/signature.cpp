@@ -113,13 +113,17 @@ std::vector<double> probe_values(const EffectParameter& p, const std::vector<dou
   return out;
 }
 
-std::optional<SimulatedValue> interpolate(const Signature& s, const std::string& key, const EffectValue& theta) {
+namespace {
+
+// The probe values interpolate() combines at theta, with their weights (empty: no probe has `key`).
+std::vector<std::pair<const SimulatedValue*, double>> interpolation_weights(const Signature& s, const std::string& key,
+                                                                           const EffectValue& theta) {
   if (s.discrete) {
     for (const auto& p : s.probes)
       if (equal_values(p.value, theta)) {
         const auto it = p.observables.find(key);
-        if (it == p.observables.end()) return std::nullopt;
-        return it->second;
+        if (it == p.observables.end()) return {};
+        return {{&it->second, 1.0}};
       }
     throw std::invalid_argument("signature of '" + s.effect + "': " + to_config_text(theta) + " is not one of its probes");
   }
@@ -128,20 +132,64 @@ std::optional<SimulatedValue> interpolate(const Signature& s, const std::string&
     const auto it = p.observables.find(key);
     if (it != p.observables.end()) points.emplace_back(coordinate(s, std::get<double>(p.value)), &it->second);
   }
-  if (points.empty()) return std::nullopt;
+  if (points.empty()) return {};
   std::sort(points.begin(), points.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   const double x = coordinate(s, number_of(theta));
-  if (x <= points.front().first) return *points.front().second;
-  if (x >= points.back().first) return *points.back().second;
+  if (x <= points.front().first) return {{points.front().second, 1.0}};
+  if (x >= points.back().first) return {{points.back().second, 1.0}};
   std::size_t i = 1;
   while (points[i].first < x) ++i;
-  const auto& [x0, a] = points[i - 1];
-  const auto& [x1, b] = points[i];
-  const double w = (x - x0) / (x1 - x0);
+  const double w = (x - points[i - 1].first) / (points[i].first - points[i - 1].first);
+  return {{points[i - 1].second, 1.0 - w}, {points[i].second, w}};
+}
+
+}  // namespace
+
+std::optional<double> shift_standard_error(const Signature& s, const std::string& key, const EffectValue& theta) {
+  std::vector<std::pair<const SimulatedValue*, double>> terms;
+  auto add = [&](const SimulatedValue* v, double c) {
+    for (auto& t : terms)
+      if (t.first == v) {
+        t.second += c;
+        return;
+      }
+    terms.emplace_back(v, c);
+  };
+  for (const auto& [v, c] : interpolation_weights(s, key, theta)) add(v, c);
+  for (const auto& [v, c] : interpolation_weights(s, key, s.parameter.neutral)) add(v, -c);
+  terms.erase(std::remove_if(terms.begin(), terms.end(), [](const auto& t) { return std::abs(t.second) < 1e-12; }),
+              terms.end());
+  if (terms.empty()) return 0.0;
+  const std::size_t n = terms.front().first->samples.size();
+  const bool paired = n >= 2 && std::all_of(terms.begin(), terms.end(),
+                                            [&](const auto& t) { return t.first->samples.size() == n; });
+  if (paired) {
+    std::vector<double> d(n, 0.0);
+    for (const auto& [v, c] : terms)
+      for (std::size_t k = 0; k < n; ++k) d[k] += c * v->samples[k];
+    double mean = 0.0;
+    for (const double x : d) mean += x / static_cast<double>(n);
+    double ss = 0.0;
+    for (const double x : d) ss += (x - mean) * (x - mean);
+    return std::sqrt(ss / static_cast<double>(n - 1) / static_cast<double>(n));
+  }
+  double variance = 0.0;
+  for (const auto& [v, c] : terms) {
+    if (!v->standard_error) return std::nullopt;
+    variance += c * c * *v->standard_error * *v->standard_error;
+  }
+  return std::sqrt(variance);
+}
+
+std::optional<SimulatedValue> interpolate(const Signature& s, const std::string& key, const EffectValue& theta) {
+  const auto terms = interpolation_weights(s, key, theta);
+  if (terms.empty()) return std::nullopt;
+  if (terms.size() == 1) return *terms.front().first;
+  const auto& [a, wa] = terms[0];
+  const auto& [b, w] = terms[1];
   SimulatedValue out;
-  out.value = (1.0 - w) * a->value + w * b->value;
-  if (a->standard_error && b->standard_error)
-    out.standard_error = (1.0 - w) * *a->standard_error + w * *b->standard_error;
+  out.value = wa * a->value + w * b->value;
+  if (a->standard_error && b->standard_error) out.standard_error = wa * *a->standard_error + w * *b->standard_error;
   out.n = std::min(a->n, b->n);
   out.source = "interpolated";
   return out;

@@ -87,6 +87,17 @@ bool is_factor(const EffectParameter& parameter);
 /// discrete signature `theta` must be one of its probes' values.
 std::optional<SimulatedValue> interpolate(const Signature& signature, const std::string& key, const EffectValue& theta);
 
+/// The standard error of the signature's change from its neutral probe, interpolate(theta) -
+/// interpolate(neutral): the change is a combination sum_j c_j g_j of probe values (the two probes
+/// around theta with the interpolation's weights, minus the neutral probe). Its replicate noise is
+/// what predict() adds to a baseline besides the change itself. Where every probe in the
+/// combination has per-repeat samples of one length n >= 2 (same seed, so repeat k shares its random
+/// numbers across probes): the se of the paired combination, sd_k(sum_j c_j x_jk) / sqrt(n), which
+/// is as small as common random numbers make it (0 for an effect that only re-measures the same
+/// piles the same way). Otherwise the probes are taken as independent, sqrt(sum_j c_j^2 se_j^2);
+/// nullopt if a probe in it has no se. 0 at theta = neutral.
+std::optional<double> shift_standard_error(const Signature& signature, const std::string& key, const EffectValue& theta);
+
 /// What signature runs need to know about the baseline.
 struct SignatureRunOptions {
   std::filesystem::path runs;  ///< cache root: RUNS/signature/EFFECT/VALUE/TEST

@@ -130,6 +130,46 @@ TEST_CASE("The total gap is chi2 = sum z^2 with a delta-method se from the simul
   CHECK(aic_score(25.0, 3.0) == Approx(20.0));
 }
 
+TEST_CASE("A signature's change has the se of its paired repeats, or of independent probes without them, and "
+          "widens the se of a predicted gap, not its chi2",
+          "[unit]") {
+  const auto p = number_parameter("band_shift", 0.0, -0.1, 0.1);
+  Signature s = linear_signature("fit_band", "repose", p, {"angle"}, {32.0}, {10.0}, {-0.1, 0.0, 0.1}, 0.5);
+  // linear_signature puts the probes in the given order; the neutral one goes first.
+  std::swap(s.probes[0], s.probes[1]);
+  auto with_samples = [](SignatureProbe& probe, std::vector<double> x) {
+    auto& v = probe.observables.at("repose.angle");
+    v.samples = x;
+    v.value = (x[0] + x[1] + x[2]) / 3.0;
+  };
+  with_samples(s.probes[0], {30.0, 32.0, 34.0});   // neutral, 0
+  with_samples(s.probes[2], {31.0, 33.5, 35.0});   // +0.1: paired differences 1, 1.5, 1
+  with_samples(s.probes[1], {29.0, 31.0, 33.0});   // -0.1: exactly -1 on every repeat
+  const double paired = std::sqrt((2.0 / 36.0 + 1.0 / 9.0) / 2.0) / std::sqrt(3.0);  // sd 0.2887 / sqrt 3
+  CHECK(*shift_standard_error(s, "repose.angle", 0.1) == Approx(paired));
+  CHECK(*shift_standard_error(s, "repose.angle", 0.05) == Approx(paired / 2.0));  // half of the +0.1 change
+  CHECK(*shift_standard_error(s, "repose.angle", -0.1) == Approx(0.0).margin(1e-12));  // common random numbers
+  CHECK(*shift_standard_error(s, "repose.angle", 0.0) == 0.0);
+  CHECK(*shift_standard_error(s, "repose.pile_height", 0.1) == 0.0);  // no probe has it: no change
+  // A probe without samples: the probes are combined as independent (se 0.5 each here).
+  s.probes[2].observables.at("repose.angle").samples.clear();
+  CHECK(*shift_standard_error(s, "repose.angle", 0.1) == Approx(std::sqrt(0.5 * 0.5 + 0.5 * 0.5)));
+  CHECK(*shift_standard_error(s, "repose.angle", 0.05) == Approx(std::sqrt(0.25 * 0.25 + 0.25 * 0.25)));
+
+  // Predicted at +0.1 (value 33.1667, se unchanged), against a measurement it matches within 1 sigma:
+  // the shift's se adds to the total's se, z and chi2 are those without it.
+  const std::vector<Comparand> baseline{comparand("repose", "angle", 33.0, 0.3, 32.0, 0.4)};
+  const auto predicted = predict(s, baseline, 0.1);
+  CHECK(predicted[0].simulated == Approx(32.0 + (33.1666666667 - 32.0)));
+  CHECK(predicted[0].shift_se == Approx(std::sqrt(0.5)));
+  Comparand without = predicted[0];
+  without.shift_se = 0.0;
+  CHECK(predicted[0].z() == without.z());
+  const double d = 2.0 * predicted[0].z() / predicted[0].sigma();
+  CHECK(total_gap(predicted).se == Approx(std::abs(d) * std::sqrt(0.4 * 0.4 + 0.5)));
+  CHECK(total_gap(predicted).chi2 == total_gap({without}).chi2);
+}
+
 TEST_CASE("The re-calibration finds the parameter that closes a gap between two probes", "[unit]") {
   // One observable, linear in the surface energy between 0 and 0.5: measured where gamma = 0.137.
   const auto p = number_parameter("surface_energy", 0.0, 0.0, 0.5, "J/m^2");
