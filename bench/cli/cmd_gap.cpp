@@ -131,6 +131,7 @@ void diagnose(const DiagnoseArgs& a) {
   if (!a.campaign.empty()) {
     const auto b = gap::campaign_baseline(a.campaign);
     o.sets[b.test] = b.sets;
+    o.calibrated.insert(b.calibrated.begin(), b.calibrated.end());
     if (!b.config_file.empty()) o.config_files[b.test] = b.config_file;
     if (b.verification) o.baseline[b.test] = *b.verification;
     campaign_summary = b.summary;
@@ -160,7 +161,11 @@ void diagnose(const DiagnoseArgs& a) {
   }
   std::cout << "measurements: " << measured.source << '\n';
   if (!campaign_summary.empty()) std::cout << "baseline: " << campaign_summary << '\n';
-  std::cout << '\n' << gap::where_table(d.where) << '\n' << gap::ranking_table(d);
+  std::cout << '\n' << gap::where_table(d.where) << '\n';
+  if (!d.consistency.empty())
+    std::cout << "the model's parameters against their independent measurements:\n"
+              << gap::consistency_table(d.consistency) << '\n';
+  std::cout << gap::ranking_table(d);
 }
 
 void add(CLI::App& root) {

@@ -394,6 +394,8 @@ Diagnosis diagnose(const MeasurementSet& measured_in, const DiagnoseOptions& o) 
     d.baseline[t] = run_or_reuse(t, run_options(t, setup_sets(t), o.runs / "baseline" / t, d.baseline_seed));
   }
   d.where = locate_gap(measured, d.baseline);
+  if (const auto r = d.baseline.find("repose"); r != d.baseline.end())
+    d.consistency = check_parameters(r->second, o.calibrated, measured, d.where);
   d.counted = comparands(d.where);
   d.gap_before = total_gap(d.counted);
 
@@ -490,6 +492,7 @@ CampaignBaseline campaign_baseline(const fs::path& dir) {
   for (std::size_t i = 0; i < c.factors.size(); ++i) {
     const double v = best.actual(static_cast<Eigen::Index>(i));
     b.sets.push_back(assign(c.factors[i].key, v));
+    b.calibrated.push_back(c.factors[i].key);
     point += (point.empty() ? "" : ", ") + c.factors[i].key + " = " + format("%.4g", v);
   }
   b.summary = "campaign " + c.name + " (" + dir.string() + "): " + c.test + " at its optimum " + point;
@@ -529,6 +532,7 @@ CampaignBaseline campaign_baseline(const fs::path& dir) {
 
 nlohmann::json diagnosis_json(const Diagnosis& d) {
   nlohmann::json j = where_json(d.where);
+  j["consistency"] = consistency_json(d.consistency);
   nlohmann::json ranking = nlohmann::json::array();
   for (const auto& r : d.ranking) {
     nlohmann::json obs = nlohmann::json::array();

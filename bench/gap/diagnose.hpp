@@ -69,11 +69,13 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "bench/gap/consistency.hpp"
 #include "bench/gap/effect.hpp"
 #include "bench/gap/measurements.hpp"
 #include "bench/gap/signature.hpp"
@@ -182,6 +184,9 @@ struct DiagnoseOptions {
   /// Per test, a config file and --set overrides that define the baseline (a campaign's point).
   std::map<std::string, std::string> config_files;
   std::map<std::string, std::vector<std::string>> sets;
+  /// The config keys a campaign calibrated (its factors): their roles in the parameter check
+  /// (consistency.hpp).
+  std::set<std::string> calibrated;
   bool show_progress = false;
   std::function<void(const std::string&)> log;  ///< progress lines ("signature tilt_rate=4 incline"), if set
 };
@@ -189,6 +194,7 @@ struct DiagnoseOptions {
 struct Diagnosis {
   std::string source;  ///< the measurement set's
   WhereReport where;
+  std::vector<ParameterCheck> consistency;         ///< the model's parameters against their measurements
   std::map<std::string, nlohmann::json> baseline;  ///< result.json per test
   std::vector<Comparand> counted;                  ///< the baseline comparands
   GapTotal gap_before;
@@ -216,13 +222,14 @@ struct CampaignBaseline {
   std::string test;
   std::string config_file;
   std::vector<std::string> sets;
+  std::vector<std::string> calibrated;  ///< the factors' config keys
   std::optional<nlohmann::json> verification;
   int verification_runs = 0;
   std::string summary;  ///< one line for the terminal
 };
 CampaignBaseline campaign_baseline(const std::filesystem::path& folder);
 
-/// where_json() plus {"ranking": [...], "signatures": {EFFECT: ...}, "verdict", "gap_before":
+/// where_json() plus {"consistency": [...] (consistency_json), "ranking": [...], "signatures": {EFFECT: ...}, "verdict", "gap_before":
 /// {chi2, rms_z, n, se}, "seed", "confirm_seed", "significant_score"}.
 nlohmann::json diagnosis_json(const Diagnosis& diagnosis);
 /// The ranking table with the evidence, for the terminal (after where_table()).

@@ -986,6 +986,24 @@ struct Writer {
            "Standardised residuals per observable; the shaded band is |z| ≤ " + c +
                ". Hollow points: the measurement has no sd, so |z| is only an upper bound.");
     }
+    // The model's parameters against their independent measurements (bench/gap/consistency.hpp).
+    if (g.contains("consistency") && g["consistency"].is_array() && !g["consistency"].empty()) {
+      std::vector<std::vector<std::string>> crows;
+      for (const auto& c : g["consistency"]) {
+        const std::string by = str(c, "test").empty() ? "—" : str(c, "test") + "." + str(c, "observable");
+        const std::string v = str(c, "verdict");
+        crows.push_back({text(str(c, "parameter")), text(str(c, "role")), ours(number(num(c, "value"), 4)), text(by),
+                         std::isfinite(num(c, "measured")) ? real(number(num(c, "measured"), 4)) : td("—", ""),
+                         std::isfinite(num(c, "returned")) ? ours(number(num(c, "returned"), 4)) : td("—", ""),
+                         v.rfind("inconsistent", 0) == 0 ? td(escape(v), "text bad") : text(v)});
+      }
+      body << table("Parameters: what the model uses against what was measured independently (calibrated: the "
+                    "campaign's optimum; set: a config value, checked by the round trip through the measuring test's "
+                    "virtual twin; reduced: changed on purpose)",
+                    {"parameter", "role", "value used", "measured by", "measured (reality)", "virtual test returns",
+                     "verdict"},
+                    crows);
+    }
     const auto miss = g.value("missing", json::array());
     if (!miss.empty()) {
       body << "<h3>Measured but not compared</h3>\n<ul class=\"note\">\n";

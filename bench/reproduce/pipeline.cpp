@@ -237,6 +237,7 @@ json run_gap_stage(const PipelineOptions& o) {
     try {
       const auto b = gap::campaign_baseline(o.out / "campaign");
       d.sets[b.test] = b.sets;
+      d.calibrated.insert(b.calibrated.begin(), b.calibrated.end());
       if (!b.config_file.empty()) d.config_files[b.test] = b.config_file;
       if (b.verification) d.baseline[b.test] = *b.verification;
       j["campaign"] = b.summary;
@@ -254,6 +255,8 @@ json run_gap_stage(const PipelineOptions& o) {
     if (where_only) {
       where = gap::locate_gap(measured, d.baseline);
       diagnosis = gap::where_json(where);
+      if (const auto r = d.baseline.find("repose"); r != d.baseline.end())
+        diagnosis["consistency"] = gap::consistency_json(gap::check_parameters(r->second, d.calibrated, measured, where));
     } else {
       const auto result = gap::diagnose(measured, d);
       where = result.where;

@@ -3,9 +3,11 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "bench/gap/consistency.hpp"
 #include "bench/gap/measurements.hpp"
 #include "bench/gap/observables.hpp"
 #include "bench/gap/where.hpp"
@@ -267,4 +269,56 @@ TEST_CASE("A residual's normal score matches Student's t tables, and Welch's deg
   CHECK(gap::welch_dof(1.0, 9.0, 1.0, 9.0) == Approx(18.0));
   CHECK(!gap::welch_dof(0.5, std::nullopt, 1.0, std::nullopt));
   CHECK(gap::welch_dof(1.0, std::nullopt, 1.0, 4.0) == Approx(16.0));  // (1 + 1)^2 / (0 + 1/4)
+}
+
+TEST_CASE("The parameter check: a calibrated value against its independent measurement, a set one by the "
+          "round trip through its test's virtual twin, stalk-stalk ones as not measured",
+          "[unit]") {
+  const auto measured = parse(
+      "[incline.static_friction]\nmean = 0.62\nsd = 0.02\nn = 4\n"  // se 0.01
+      "[rolling.rolling_friction]\nmean = 0.16\n"                   // no sd
+      "[compression.youngs_modulus]\nmean = 4.34e9\n"
+      "[restitution.restitution]\nmean = 0.56\nsd = 0.05\nn = 25\n");
+  const nlohmann::json repose = {
+      {"test", "repose"},
+      {"inputs",
+       {{"stalk_stalk", {{"restitution", 0.45}, {"static_friction", 0.47}, {"rolling_friction", 0.16}}},
+        {"stalk_steel", {{"restitution", 0.56}, {"static_friction", 0.66}, {"rolling_friction", 0.16}}},
+        {"stalk_youngs_modulus", 1e7}}}};
+  const nlohmann::json rolling = {{"test", "rolling"}, {"mean", 0.111}, {"standard_error", 0.004}, {"n", 16}, {"sd", 0.016},
+                                  {"details", {{"fit", {{"slope", 0.111}, {"slope_standard_error", 0.004}, {"n", 16}}}}}};
+  const nlohmann::json restitution = {{"test", "restitution"}, {"mean", 0.50}, {"standard_error", 0.005}, {"n", 10}, {"sd", 0.0158}};
+  const auto where = gap::locate_gap(measured, {{"rolling", rolling}, {"restitution", restitution}});
+  // The campaign calibrated the stalk-steel static friction (to 0.66) and X2.
+  const auto checks = gap::check_parameters(
+      repose, {"contact.stalk_steel.static_friction", "contact.stalk_stalk.static_friction"}, measured, where);
+  std::map<std::string, gap::ParameterCheck> by;
+  for (const auto& c : checks) by[c.parameter] = c;
+  REQUIRE(checks.size() == 7);  // density and Poisson's ratio are not among these inputs
+  CHECK(by.at("contact.stalk_stalk.static_friction").role == "calibrated");
+  CHECK(by.at("contact.stalk_stalk.static_friction").verdict == "not measured independently (calibrated only)");
+  CHECK(by.at("contact.stalk_stalk.restitution").role == "set");
+  CHECK(by.at("contact.stalk_stalk.restitution").verdict == "not measured independently");
+  // Calibrated 0.66 against 0.62 +- 0.01: z = 4, inconsistent.
+  const auto& mu = by.at("contact.stalk_steel.static_friction");
+  CHECK(mu.role == "calibrated");
+  CHECK(*mu.z == Approx(4.0));
+  CHECK_THAT(mu.verdict, Contains("inconsistent"));
+  // Set to the measurement, and its virtual test returns 0.111: a bound only (no measured sd).
+  const auto& mur = by.at("contact.stalk_steel.rolling_friction");
+  CHECK(mur.role == "set");
+  CHECK(*mur.returned == 0.111);
+  CHECK(mur.z_is_bound);
+  CHECK_THAT(mur.verdict, Contains("undetermined (no measured sd") && Contains("returns 0.111") && Contains("-30.6 %"));
+  // Restitution: returned 0.50 against 0.56 +- 0.01 (and the simulation's 0.005): counted, inconsistent.
+  const auto& e = by.at("contact.stalk_steel.restitution");
+  CHECK(!e.z_is_bound);
+  CHECK(*e.z > 3.0);  // z = (measured - simulated) / se
+  CHECK_THAT(e.verdict, Contains("inconsistent"));
+  CHECK_THAT(by.at("particles.youngs_modulus").verdict, Contains("reduced on purpose") && Contains("0.0023"));
+  const auto j = gap::consistency_json(checks);
+  CHECK(j.size() == 7);
+  CHECK(j[0].contains("verdict"));
+  CHECK_THAT(gap::consistency_table(checks), Contains("contact.stalk_steel.rolling_friction"));
+  CHECK(gap::check_parameters(nullptr, {}, measured, where).empty());
 }
