@@ -313,9 +313,14 @@ Pour pour(const Settings& s, std::uint64_t seed, int threads, const std::functio
       mean_mass += stalk.mass.mass;
       ++next;
     }
-    if (next == before && ++empty_waves > 2000)
-      throw std::invalid_argument("bulk pour: the insertion zone stays full; lower bulk.stalks or raise "
-                                  "bulk.fill_height_mm");
+    empty_waves = next == before ? empty_waves + 1 : 0;
+    if (empty_waves > 50) {  // 0.5 s without a place in the zone: the column reaches the factory
+      if (next == 0)
+        throw std::invalid_argument("bulk pour: no stalk fits in the insertion zone; raise bulk.fill_height_mm or "
+                                    "widen bulk.container_diameter_mm");
+      out.column_reached_factory = true;
+      break;
+    }
     if (out.time_step == 0.0 && sim.clumps().size() > 0) {
       // The smallest stalk may come in a later wave: the step is set for the smallest drawn.
       out.time_step = setup.time_step_fraction * sim.rayleigh_time() * smallest /
@@ -416,7 +421,7 @@ LabResult run(const config::Table& config, RunContext& ctx) {
     pours << "pour,inserted,inside_by_centre,mass_inside_kg,bulk_density_kg_per_m3,bulk_density_by_centres_kg_per_m3,"
              "solid_fraction,fill_level_mm,kinetic_ratio,simulated_time_s,time_step_s\n";
     std::vector<double> bulk, by_centres, fractions;
-    nlohmann::json underfilled = nlohmann::json::array();
+    nlohmann::json underfilled = nlohmann::json::array(), at_factory = nlohmann::json::array();
     for (int k = 0; k < s.pours; ++k) {
       const auto p = pour(s, splitmix64(splitmix64(ctx.seed ^ 0xb01c) + static_cast<std::uint64_t>(k)), ctx.threads,
                           [&](double f) {
@@ -429,6 +434,7 @@ LabResult run(const config::Table& config, RunContext& ctx) {
       by_centres.push_back(p.bulk_density_by_centres);
       fractions.push_back(p.solid_fraction);
       if (p.fill_level < s.container_height) underfilled.push_back(k + 1);
+      if (p.column_reached_factory) at_factory.push_back(k + 1);
     }
     ctx.write_artefact("density_pours.csv", pours.str());
     r.details["bulk_density"] = summarise(bulk);
@@ -436,6 +442,9 @@ LabResult run(const config::Table& config, RunContext& ctx) {
     r.details["bulk_density_by_centres"] = summarise(by_centres);
     r.details["bulk_solid_fraction"] = summarise(fractions);
     r.details["bulk_underfilled_pours"] = underfilled;
+    // Pours whose insertion ended with stalks still waiting, the column standing up to the factory
+    // (their `inserted` in density_pours.csv is below bulk.stalks); the container is overfilled all the same.
+    r.details["bulk_pours_ended_at_factory"] = at_factory;
     r.inputs["bulk"] = {{"level", s.bulk_level},
                         {"pours", s.pours},
                         {"stalks", s.stalks},

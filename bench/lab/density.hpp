@@ -91,6 +91,10 @@ struct Pour {
   double fill_level = 0.0;               ///< [m] highest stalk point after settling
   double simulated_time = 0.0;           ///< [s]
   double time_step = 0.0;                ///< [s]
+  /// The insertion ended before every stalk was in because the column stood up to the factory (no
+  /// stalk could be placed for 0.5 s): the container below is overfilled, which is what the pour is
+  /// for. Larger stalks fill the tube sooner (size_min_factor near 1).
+  bool column_reached_factory = false;
 };
 Pour pour(const Settings& settings, std::uint64_t seed, int threads, const std::function<void(double)>& on_progress = {});
 

@@ -11,6 +11,7 @@
 #include "bench/lab/density.hpp"
 #include "bench/lab/lab_test.hpp"
 #include "bench/particle/stalk_template.hpp"
+#include "calibration/table/data_table.hpp"
 #include "dem/clump/mass_properties.hpp"
 #include "tests/support/run_command.hpp"
 
@@ -124,6 +125,26 @@ TEST_CASE("calbench run density --quick gives back the input density and a plaus
         Approx(d["bulk_density"]["mean"].get<double>()).epsilon(0.1));
   CHECK(std::filesystem::exists(out.path / "density_particles.csv"));
   CHECK(std::filesystem::exists(out.path / "density_pours.csv"));
+}
+
+TEST_CASE("Full-size stalks that fill the tube up to the factory end the pour early with the container overfilled",
+          "[cli]") {
+  // size_min_factor = 1: every stalk at the largest size, twice the mean volume of the 0.5-1 law, so
+  // the 55 stalks of --quick stand up to the insertion zone before all are in. The pour once waited
+  // 20 s of simulated time for room and then failed.
+  TemporaryFolder out;
+  const auto r = run_calbench("run density --quick --json --set particle.size_min_factor=1 --out \"" +
+                              out.path.string() + "\"");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const auto d = nlohmann::json::parse(r.out)["details"];
+  CHECK(d["bulk_pours_ended_at_factory"] == nlohmann::json::array({1}));
+  CHECK(d["bulk_underfilled_pours"].empty());
+  const auto table = calbench::calibration::DataTable::read(out.path / "density_pours.csv");
+  const double inserted = table.numeric_column("inserted")[0];
+  CHECK(inserted > 20);
+  CHECK(inserted < 55);
+  CHECK(table.numeric_column("fill_level_mm")[0] > 40.0);  // above the 40 mm rim
 }
 
 TEST_CASE("A density set on the command line is the density the immersion gives back", "[cli]") {
