@@ -33,7 +33,7 @@ struct ValidateArgs {
   std::vector<std::string> sets;  ///< TEST:KEY=VALUE
   std::string out, case_id;
   int threads = 1, jobs = 1;
-  bool json = false, keep_runs = false;
+  bool json = false, keep_runs = false, done_only = false;
 };
 
 double now_seconds() {
@@ -145,7 +145,9 @@ void validate(ValidateArgs& a) {
   }
 
   fs::create_directories(out);
-  FolderLock lock(out);
+  // --done-only runs nothing, so it may look at a folder another validate is still filling.
+  std::optional<FolderLock> lock;
+  if (!a.done_only) lock.emplace(out);
   const auto plan = gap::plan_json(a.plan, suite);
   const fs::path plan_file = out / "plan.json";
   if (fs::exists(plan_file)) {
@@ -166,6 +168,13 @@ void validate(ValidateArgs& a) {
            " candidate effects" + (a.plan.quick ? ", --quick" : ""));
 
   gap::FailedCases failed;
+  if (a.done_only) {
+    // Score what is done; the rest is listed, not run (a suite stopped part way, or a look midway).
+    for (const auto* c : pending)
+      failed.emplace_back(c->id, "not run (--done-only: " + std::to_string(suite.cases.size() - pending.size()) + " of " +
+                                     std::to_string(suite.cases.size()) + " cases scored)");
+    pending.clear();
+  }
   int finished = 0;
   const double start = now_seconds();
   auto report = [&](const gap::ValidationCase& c, double seconds) {
@@ -233,7 +242,7 @@ void validate(ValidateArgs& a) {
   else
     std::cout << gap::validation_summary(outcomes, scores, failed) << "\nwrote " << (out / "validation.json").string()
               << ", cases.csv, confusion.csv, confusion.png, summary.txt\n";
-  if (!failed.empty())
+  if (!failed.empty() && !a.done_only)
     throw std::runtime_error("gap validate: " + std::to_string(failed.size()) + " case(s) failed (see " +
                              (out / "summary.txt").string() + "); run the command again to retry them");
 }
@@ -272,6 +281,8 @@ void add(CLI::App& root) {
   v->add_option("--threads", a.threads, "OpenMP threads per simulation")->capture_default_str()->check(CLI::Range(1, 256));
   v->add_option("--jobs", a.jobs, "Cases run at once, in child processes")->capture_default_str()->check(CLI::Range(1, 64));
   v->add_flag("--keep-runs", a.keep_runs, "Keep each case's synthetic runs in DIR/synth/ID (they name the effect)");
+  v->add_flag("--done-only", a.done_only,
+             "Run nothing: score the cases done so far (the others are listed as not run); exit status 0");
   v->add_flag("--json", a.json, "Print the suite's JSON");
   v->add_option("--case", a.case_id, "Run only this case (how --jobs starts its children)")->group("");
   v->callback([] { validate(a); });

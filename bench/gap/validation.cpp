@@ -497,7 +497,7 @@ std::string validation_summary(const std::vector<CaseOutcome>& outcomes, const V
     out << '\n';
   }
   if (!failed.empty()) {
-    out << "\nfailed cases (in no score)\n";
+    out << "\ncases without a score (failed or not run)\n";
     for (const auto& [id, why] : failed) out << "  " << id << ": " << why << '\n';
   }
   return out.str();

@@ -129,3 +129,18 @@ TEST_CASE("gap validate --set names a bad override's test or form, before any si
   CHECK_THAT(test.err, Contains("inclin"));
   CHECK(!fs::exists(folder.path / "v" / "plan.json"));
 }
+
+TEST_CASE("gap validate --done-only runs nothing and scores the cases done so far, listing the rest", "[cli]") {
+  TemporaryFolder folder;
+  const auto v = (folder.path / "v").string();
+  const auto r = run_calbench("gap validate --quick --tests incline --effects tilt_rate --strengths full --controls 1 "
+                              "--done-only --json --out \"" + v + "\"");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["cases"].empty());
+  REQUIRE(j["failed"].size() == 2);  // tilt_rate=4 and control-1, neither run
+  CHECK_THAT(j["failed"][0]["error"].get<std::string>(), Contains("not run (--done-only: 0 of 2 cases scored)"));
+  CHECK(!fs::exists(folder.path / "v" / "runs"));  // nothing simulated
+  CHECK_THAT(slurp(folder.path / "v" / "summary.txt"), Contains("cases without a score"));
+}
