@@ -1,8 +1,10 @@
 // `calbench gap validate`: the blind check of the gap diagnosis on synthetic data with a withheld
 // effect (issue 8; the rules are in bench/gap/validation.hpp). Cases can run in child processes of
 // this program (`--jobs`): each child runs one case (`--case ID`, hidden) into the same folder, and
-// the parent reads the outcome it left. The first case runs alone, so the baseline and the
-// signatures that every case shares are simulated once, not raced for.
+// the parent reads the outcome it left. The runs every case shares (the baselines, the signatures'
+// neutral twins, then each candidate's signature) are made first by children of their own
+// (`--prepare PART`, hidden), several at once, and the first case then runs alone, so no shared run
+// is raced for.
 #include <fcntl.h>
 #include <sys/file.h>
 #include <sys/wait.h>
@@ -31,7 +33,7 @@ namespace fs = std::filesystem;
 struct ValidateArgs {
   gap::ValidationPlan plan;
   std::vector<std::string> sets;  ///< TEST:KEY=VALUE
-  std::string out, case_id;
+  std::string out, case_id, prepare;
   int threads = 1, jobs = 1;
   bool json = false, keep_runs = false, done_only = false;
 };
@@ -68,9 +70,10 @@ std::string joined(const std::vector<std::string>& list) {
   return s;
 }
 
-// The arguments that make a child run case `id` with the parent's settings.
-std::vector<std::string> child_arguments(const ValidateArgs& a, const std::string& id) {
-  std::vector<std::string> v{"gap", "validate", "--out", a.out, "--case", id, "--seed", std::to_string(a.plan.seed),
+// The arguments that make a child run case `id` (flag "--case") or make a shared run ("--prepare")
+// with the parent's settings.
+std::vector<std::string> child_arguments(const ValidateArgs& a, const std::string& flag, const std::string& id) {
+  std::vector<std::string> v{"gap", "validate", "--out", a.out, flag, id, "--seed", std::to_string(a.plan.seed),
                              "--controls", std::to_string(a.plan.controls), "--threads", std::to_string(a.threads),
                              "--confirm", std::to_string(a.plan.confirm), "--strengths", joined(a.plan.strengths)};
   if (!a.plan.effects.empty()) v.insert(v.end(), {"--effects", joined(a.plan.effects)});
@@ -124,6 +127,35 @@ std::optional<std::string> run_here(const gap::ValidationCase& c, const gap::Pla
   }
 }
 
+// Makes the shared runs of one phase (gap::shared_run_phases) in child processes, `jobs` at once. A
+// failure is only reported: the first case then makes that run itself and says why it fails.
+void prepare_in_children(const ValidateArgs& a, const std::vector<std::string>& parts) {
+  const fs::path exe = fs::read_symlink("/proc/self/exe");
+  std::map<pid_t, std::pair<std::string, double>> active;
+  std::size_t next = 0;
+  while (next < parts.size() || !active.empty()) {
+    while (next < parts.size() && static_cast<int>(active.size()) < a.jobs) {
+      active.emplace(launch(exe, child_arguments(a, "--prepare", parts[next])), std::make_pair(parts[next], now_seconds()));
+      ++next;
+    }
+    int status = 0;
+    const pid_t pid = ::waitpid(-1, &status, 0);
+    if (pid < 0) {
+      if (errno == EINTR) continue;
+      throw std::runtime_error("gap validate: waitpid failed");
+    }
+    const auto it = active.find(pid);
+    if (it == active.end()) continue;
+    const auto [part, t0] = it->second;
+    active.erase(it);
+    char line[256];
+    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    std::snprintf(line, sizeof line, "shared runs %s: %s, %.0f s", part.c_str(),
+                  ok ? "ready" : "failed (the first case makes them and reports why)", now_seconds() - t0);
+    progress(line);
+  }
+}
+
 void validate(ValidateArgs& a) {
   if (a.jobs < 1) throw InputError("gap validate: expected --jobs >= 1");
   a.plan.sets = gap::parse_test_sets(a.sets, "gap validate --set");
@@ -136,6 +168,10 @@ void validate(ValidateArgs& a) {
   options.keep_runs = a.keep_runs;
   options.log = progress;
 
+  if (!a.prepare.empty()) {  // a child of --jobs making shared runs
+    gap::prepare_validation_run(a.prepare, suite, options);
+    return;
+  }
   if (!a.case_id.empty()) {  // a child of --jobs
     const auto it = std::find_if(suite.cases.begin(), suite.cases.end(),
                                  [&](const gap::ValidationCase& c) { return c.id == a.case_id; });
@@ -193,7 +229,12 @@ void validate(ValidateArgs& a) {
   };
 
   std::size_t next = 0;
-  // The first pending case here and alone: it fills the shared run cache (baseline, signatures).
+  // With --jobs, the runs every case shares are made first, several at once (each phase's parts are
+  // independent); the first case then finds them cached. Without, the first case makes them.
+  if (!pending.empty() && a.jobs > 1)
+    for (const auto& phase : gap::shared_run_phases(suite)) prepare_in_children(a, phase);
+  // The first pending case here and alone: it fills whatever shared runs are still missing (and the
+  // confirming runs), which the cases after it would otherwise race for.
   if (!pending.empty()) {
     const double t0 = now_seconds();
     if (const auto failure = run_here(*pending[0], suite, options)) failed.emplace_back(pending[0]->id, *failure);
@@ -212,7 +253,7 @@ void validate(ValidateArgs& a) {
     while (next < pending.size() || !active.empty()) {
       while (next < pending.size() && static_cast<int>(active.size()) < a.jobs) {
         const auto* c = pending[next++];
-        active.emplace(launch(exe, child_arguments(a, c->id)), std::make_pair(c, now_seconds()));
+        active.emplace(launch(exe, child_arguments(a, "--case", c->id)), std::make_pair(c, now_seconds()));
       }
       int status = 0;
       const pid_t pid = ::waitpid(-1, &status, 0);
@@ -285,6 +326,7 @@ void add(CLI::App& root) {
              "Run nothing: score the cases done so far (the others are listed as not run); exit status 0");
   v->add_flag("--json", a.json, "Print the suite's JSON");
   v->add_option("--case", a.case_id, "Run only this case (how --jobs starts its children)")->group("");
+  v->add_option("--prepare", a.prepare, "Make one group of shared runs (how --jobs starts its children)")->group("");
   v->callback([] { validate(a); });
 }
 

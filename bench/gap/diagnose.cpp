@@ -108,7 +108,72 @@ bool from_run(const nlohmann::json& r, std::uint64_t seed, bool quick, const std
          r.value("sets", nlohmann::json::array()) == nlohmann::json(sets) && same_config;
 }
 
+std::vector<std::string> sets_of(const DiagnoseOptions& o, const std::string& test) {
+  const auto it = o.sets.find(test);
+  return it == o.sets.end() ? std::vector<std::string>{} : it->second;
+}
+
+std::string config_of(const DiagnoseOptions& o, const std::string& test) {
+  const auto it = o.config_files.find(test);
+  return it == o.config_files.end() ? std::string{} : it->second;
+}
+
+std::uint64_t baseline_seed_of(const DiagnoseOptions& o) { return o.baseline_seed.value_or(o.seed + 2000); }
+
+// Every run of a diagnosis is made from these, so prepare_shared_run() makes the same ones.
+lab::LabRunOptions lab_run_options(const DiagnoseOptions& o, const std::string& test, std::vector<std::string> sets,
+                                   const fs::path& out, std::uint64_t seed) {
+  lab::LabRunOptions run;
+  run.sets = std::move(sets);
+  run.config_file = config_of(o, test);
+  run.out = out;
+  run.seed = seed;
+  run.quick = o.quick;
+  run.threads = o.threads;
+  run.show_progress = o.show_progress;
+  return run;
+}
+
+SignatureRunOptions signature_run_options(const DiagnoseOptions& o, const std::map<std::string, nlohmann::json>& neutral) {
+  SignatureRunOptions sro;
+  sro.runs = o.runs;
+  sro.seed = o.seed;
+  sro.quick = o.quick;
+  sro.threads = o.threads;
+  sro.fractions = o.fractions;
+  sro.config_files = o.config_files;
+  sro.sets = o.sets;
+  sro.neutral_results = neutral;
+  sro.show_progress = o.show_progress;
+  return sro;
+}
+
 }  // namespace
+
+void prepare_shared_run(const std::string& part, const std::vector<std::string>& tests, const DiagnoseOptions& o) {
+  if (o.runs.empty()) throw std::invalid_argument("gap diagnose: a folder for the runs is required");
+  const auto colon = part.find(':');
+  const std::string kind = part.substr(0, colon), name = colon == std::string::npos ? "" : part.substr(colon + 1);
+  auto neutral_of = [&](const std::string& t) {
+    return run_or_reuse(t, lab_run_options(o, t, sets_of(o, t), o.runs / "neutral" / t, o.seed));
+  };
+  if (kind == "baseline" && !name.empty()) {
+    lab::find_lab_test(name);
+    run_or_reuse(name, lab_run_options(o, name, sets_of(o, name), o.runs / "baseline" / name, baseline_seed_of(o)));
+  } else if (kind == "neutral" && !name.empty()) {
+    lab::find_lab_test(name);
+    neutral_of(name);
+  } else if (kind == "signature" && !name.empty()) {
+    const Effect& effect = find_effect(name);
+    std::map<std::string, nlohmann::json> neutral;
+    for (const auto& t : effect.tests)
+      if (std::find(tests.begin(), tests.end(), t) != tests.end()) neutral[t] = neutral_of(t);
+    measure_signature(effect, tests, signature_run_options(o, neutral));
+  } else {
+    throw std::invalid_argument("gap: expected a shared run as baseline:TEST, neutral:TEST or signature:EFFECT, got '" +
+                                part + "'");
+  }
+}
 
 double Comparand::sigma() const {
   const double s = simulated_se.value_or(0.0);
@@ -348,24 +413,10 @@ Diagnosis diagnose(const MeasurementSet& measured_in, const DiagnoseOptions& o) 
   std::set<std::string> registered;
   for (const auto& t : lab::lab_tests()) registered.insert(t.name);
 
-  auto setup_sets = [&](const std::string& test) {
-    const auto it = o.sets.find(test);
-    return it == o.sets.end() ? std::vector<std::string>{} : it->second;
-  };
-  auto setup_config = [&](const std::string& test) {
-    const auto it = o.config_files.find(test);
-    return it == o.config_files.end() ? std::string{} : it->second;
-  };
+  auto setup_sets = [&](const std::string& test) { return sets_of(o, test); };
+  auto setup_config = [&](const std::string& test) { return config_of(o, test); };
   auto run_options = [&](const std::string& test, std::vector<std::string> sets, const fs::path& out, std::uint64_t seed) {
-    lab::LabRunOptions run;
-    run.sets = std::move(sets);
-    run.config_file = setup_config(test);
-    run.out = out;
-    run.seed = seed;
-    run.quick = o.quick;
-    run.threads = o.threads;
-    run.show_progress = o.show_progress;
-    return run;
+    return lab_run_options(o, test, std::move(sets), out, seed);
   };
   auto log = [&](const std::string& line) {
     if (o.log) o.log(line);
@@ -376,7 +427,7 @@ Diagnosis diagnose(const MeasurementSet& measured_in, const DiagnoseOptions& o) 
   d.seed = o.seed;
   d.confirm_seed = o.confirm_seed.value_or(o.seed + 1000);
   if (d.confirm_seed == o.seed) throw std::invalid_argument("gap diagnose: the confirming seed must differ from --seed");
-  d.baseline_seed = o.baseline_seed.value_or(o.seed + 2000);
+  d.baseline_seed = baseline_seed_of(o);
   if (d.baseline_seed == o.seed || d.baseline_seed == d.confirm_seed)
     throw std::invalid_argument("gap diagnose: the baseline seed must differ from --seed (the signatures') and the confirming seed");
 
@@ -415,16 +466,7 @@ Diagnosis diagnose(const MeasurementSet& measured_in, const DiagnoseOptions& o) 
       neutral[t] = run_or_reuse(t, run_options(t, setup_sets(t), o.runs / "neutral" / t, o.seed));
     }
 
-  SignatureRunOptions sro;
-  sro.runs = o.runs;
-  sro.seed = o.seed;
-  sro.quick = o.quick;
-  sro.threads = o.threads;
-  sro.fractions = o.fractions;
-  sro.config_files = o.config_files;
-  sro.sets = o.sets;
-  sro.neutral_results = neutral;
-  sro.show_progress = o.show_progress;
+  const SignatureRunOptions sro = signature_run_options(o, neutral);
   for (const auto* e : candidates) {
     log("signature " + e->name);
     d.signatures.push_back(measure_signature(*e, counted_tests, sro));

@@ -214,6 +214,14 @@ std::map<std::string, std::vector<std::string>> parse_test_sets(const std::vecto
 /// effect or test, or options.runs empty.
 Diagnosis diagnose(const MeasurementSet& measured, const DiagnoseOptions& options);
 
+/// Makes (or finds cached) one group of the runs that every diagnosis with these options shares,
+/// exactly as diagnose() makes them (same folders, inputs and seeds), so that separate processes
+/// can make them at once and a diagnosis afterwards finds them all cached: "baseline:TEST" (at the
+/// baseline seed), "neutral:TEST" (the signatures' twin) or "signature:EFFECT" (its probes of
+/// those of `tests` it touches, after their neutral twins). `gap validate --jobs` runs these in
+/// parallel before its first case. Throws std::invalid_argument naming a malformed part.
+void prepare_shared_run(const std::string& part, const std::vector<std::string>& tests, const DiagnoseOptions& options);
+
 /// The baseline a campaign folder (bench/campaign/) gives its test: its config file and sets, its
 /// optimum's factor values as --set overrides, and, if the database holds done verification runs at
 /// that optimum, their results merged into one result.json (samples and repeats of all runs).

@@ -555,6 +555,32 @@ std::optional<CaseOutcome> finished_case(const fs::path& out, const ValidationCa
   return o;
 }
 
+DiagnoseOptions case_diagnose_options(const PlannedSuite& suite, const ValidationRunOptions& options) {
+  DiagnoseOptions d;
+  d.effects = suite.candidates;
+  d.confirm = options.plan.confirm;
+  d.seed = options.plan.seed;
+  d.quick = options.plan.quick;
+  d.threads = options.threads;
+  d.runs = options.out / "runs";
+  d.sets = options.plan.sets;
+  return d;
+}
+
+std::vector<std::vector<std::string>> shared_run_phases(const PlannedSuite& suite) {
+  std::vector<std::string> first, second;
+  for (const auto& t : suite.tests) {
+    first.push_back("baseline:" + t);
+    first.push_back("neutral:" + t);
+  }
+  for (const auto& e : suite.candidates) second.push_back("signature:" + e);
+  return {first, second};
+}
+
+void prepare_validation_run(const std::string& part, const PlannedSuite& suite, const ValidationRunOptions& options) {
+  prepare_shared_run(part, suite.tests, case_diagnose_options(suite, options));
+}
+
 CaseOutcome run_validation_case(const ValidationCase& c, const PlannedSuite& suite, const ValidationRunOptions& options) {
   if (auto done = finished_case(options.out, c)) return *done;
   const auto start = std::chrono::steady_clock::now();
@@ -581,14 +607,7 @@ CaseOutcome run_validation_case(const ValidationCase& c, const PlannedSuite& sui
 
   // Blind: the diagnosis is given what a user would give it, the file, and nothing of the case.
   const auto measured = read_measurements(file);
-  DiagnoseOptions d;
-  d.effects = suite.candidates;
-  d.confirm = options.plan.confirm;
-  d.seed = options.plan.seed;
-  d.quick = options.plan.quick;
-  d.threads = options.threads;
-  d.runs = options.out / "runs";
-  d.sets = options.plan.sets;
+  DiagnoseOptions d = case_diagnose_options(suite, options);
   d.log = log;
   const auto diagnosis = diagnose(measured, d);
   io::write_file_atomically(folder / "diagnosis.json", diagnosis_json(diagnosis).dump(2) + "\n");

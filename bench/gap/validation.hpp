@@ -56,6 +56,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench/gap/diagnose.hpp"
 #include "bench/gap/effect.hpp"
 
 namespace calbench::gap {
@@ -173,6 +174,14 @@ struct ValidationRunOptions {
   bool keep_runs = false;      ///< keep DIR/synth/ID
   std::function<void(const std::string&)> log;  ///< progress lines, if set
 };
+
+/// The options of every case's diagnosis (DIR/runs, the plan's seed, fidelity, sets, candidates).
+DiagnoseOptions case_diagnose_options(const PlannedSuite& suite, const ValidationRunOptions& options);
+/// The runs every case shares, as prepare_shared_run() parts, in two phases: the baselines and the
+/// signatures' neutral twins of the suite's tests, then each candidate's signature (which needs the
+/// twins). Each phase's parts are independent, so `--jobs` makes them at once.
+std::vector<std::vector<std::string>> shared_run_phases(const PlannedSuite& suite);
+void prepare_validation_run(const std::string& part, const PlannedSuite& suite, const ValidationRunOptions& options);
 
 /// Runs one case (synthesis, then the blind diagnosis against DIR/runs) unless DIR/cases/ID/outcome.json
 /// exists, and returns its outcome.

@@ -3,11 +3,15 @@
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "bench/gap/measurements.hpp"
 #include "bench/gap/validation.hpp"
+#include "tests/support/run_command.hpp"
 
 using namespace calbench;
 using namespace calbench::gap;
@@ -254,4 +258,36 @@ TEST_CASE("The plan keeps to the measured tests, and names a hidden effect that 
   plan.strengths = {"full"};
   plan.tests = {"inclined"};
   CHECK_THROWS_AS(plan_validation(plan), std::invalid_argument);
+}
+
+TEST_CASE("Shared runs made apart are the ones a diagnosis makes: afterwards it simulates nothing", "[physics]") {
+  calbench::test::TemporaryFolder folder;
+  gap::DiagnoseOptions o;
+  o.runs = folder.path / "runs";
+  o.quick = true;
+  o.effects = {"tilt_rate"};
+  o.confirm = 0;
+  o.seed = 3;
+  const auto measured =
+      gap::parse_measurements("[incline.static_friction]\nmean = 0.70\nsd = 0.02\nn = 10\n", "m.toml", folder.path);
+  for (const char* part : {"baseline:incline", "neutral:incline", "signature:tilt_rate"})
+    gap::prepare_shared_run(part, {"incline"}, o);
+  std::map<std::string, std::filesystem::file_time_type> made;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(o.runs))
+    if (e.path().filename() == "result.json") made[e.path().string()] = std::filesystem::last_write_time(e.path());
+  CHECK(made.size() == 6);  // baseline, twin, 4 probes of the factor (x1/4 .. x4)
+  const auto d = gap::diagnose(measured, o);
+  REQUIRE(d.ranking.size() == 1);
+  std::size_t after = 0;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(o.runs))
+    if (e.path().filename() == "result.json") {
+      ++after;
+      INFO(e.path());
+      REQUIRE(made.count(e.path().string()) == 1);
+      CHECK(std::filesystem::last_write_time(e.path()) == made.at(e.path().string()));
+    }
+  CHECK(after == made.size());
+  CHECK_THROWS_WITH(gap::prepare_shared_run("signatures:tilt_rate", {"incline"}, o),
+                    Contains("baseline:TEST, neutral:TEST or signature:EFFECT") && Contains("signatures:tilt_rate"));
+  CHECK_THROWS_WITH(gap::prepare_shared_run("signature:tilt_rte", {"incline"}, o), Contains("tilt_rte"));
 }
