@@ -188,6 +188,12 @@ TEST_CASE("A report on a campaign with EDEM's Table 3 as responses shows zero di
                      {"observables", nlohmann::json::array()}}};
   gap["verdict"] = "the gap is explained by image_threshold (significant)";
   gap["gap_before"] = {{"chi2", 20.1}, {"rms_z", 4.48}, {"n", 1}, {"se", 2.0}};
+  gap["consistency"] = {{{"parameter", "contact.stalk_steel.restitution"}, {"role", "set"}, {"value", 0.56},
+                         {"test", "restitution"}, {"observable", "restitution"}, {"measured", 0.56},
+                         {"returned", 0.60}, {"verdict", "inconsistent (|z| 4.20 > 3): the virtual restitution test returns 0.6"}},
+                        {{"parameter", "contact.stalk_stalk.static_friction"}, {"role", "calibrated"}, {"value", 0.47},
+                         {"test", ""}, {"observable", ""}, {"measured", nullptr}, {"returned", nullptr},
+                         {"verdict", "not measured independently (calibrated only)"}}};
   fs::create_directories(dir / "gap");
   calbench::io::write_file_atomically(dir / rp::gap_diagnosis_file, gap.dump(2));
 
@@ -237,6 +243,10 @@ TEST_CASE("A report on a campaign with EDEM's Table 3 as responses shows zero di
   CHECK(z < -3);  // 0.52 measured against 0.60 simulated
   CHECK_THAT(gap_html, Catch::Contains("<td class=\"bad\">" + rp::fixed(z, 2, true) + "</td>"));
   CHECK_THAT(gap_html, Catch::Contains("IMPLAUSIBLE"));
+  // The parameter check as a table, an inconsistent verdict marked.
+  CHECK_THAT(gap_html, Catch::Contains("Parameters: what the model uses against what was measured independently"));
+  CHECK_THAT(gap_html, Catch::Contains("<td class=\"text bad\">inconsistent (|z| 4.20 &gt; 3)"));
+  CHECK_THAT(gap_html, Catch::Contains("not measured independently (calibrated only)"));
   CHECK(fs::exists(r.figures / "gap_residuals.png"));
   CHECK(fs::exists(r.figures / "gap_residuals.gp"));
   CHECK_THAT(gap_html, Catch::Contains("image_threshold") && Catch::Contains("drop_height"));
