@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <optional>
@@ -127,15 +128,18 @@ std::optional<std::string> run_here(const gap::ValidationCase& c, const gap::Pla
   }
 }
 
-// Makes the shared runs of one phase (gap::shared_run_phases) in child processes, `jobs` at once. A
-// failure is only reported: the first case then makes that run itself and says why it fails.
-void prepare_in_children(const ValidateArgs& a, const std::vector<std::string>& parts) {
+// Runs one child of this program per item, `jobs` at once, with the arguments `arguments(item)`;
+// `done(item, status, seconds)` as each exits (status as waitpid gives it).
+template <class Item>
+void run_in_children(int jobs, const std::vector<Item>& items,
+                     const std::function<std::vector<std::string>(const Item&)>& arguments,
+                     const std::function<void(const Item&, int, double)>& done) {
   const fs::path exe = fs::read_symlink("/proc/self/exe");
-  std::map<pid_t, std::pair<std::string, double>> active;
+  std::map<pid_t, std::pair<std::size_t, double>> active;
   std::size_t next = 0;
-  while (next < parts.size() || !active.empty()) {
-    while (next < parts.size() && static_cast<int>(active.size()) < a.jobs) {
-      active.emplace(launch(exe, child_arguments(a, "--prepare", parts[next])), std::make_pair(parts[next], now_seconds()));
+  while (next < items.size() || !active.empty()) {
+    while (next < items.size() && static_cast<int>(active.size()) < jobs) {
+      active.emplace(launch(exe, arguments(items[next])), std::make_pair(next, now_seconds()));
       ++next;
     }
     int status = 0;
@@ -146,14 +150,24 @@ void prepare_in_children(const ValidateArgs& a, const std::vector<std::string>& 
     }
     const auto it = active.find(pid);
     if (it == active.end()) continue;
-    const auto [part, t0] = it->second;
+    const auto [k, t0] = it->second;
     active.erase(it);
-    char line[256];
-    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-    std::snprintf(line, sizeof line, "shared runs %s: %s, %.0f s", part.c_str(),
-                  ok ? "ready" : "failed (the first case makes them and reports why)", now_seconds() - t0);
-    progress(line);
+    done(items[k], status, now_seconds() - t0);
   }
+}
+
+// Makes the shared runs of one phase (gap::shared_run_phases) in child processes. A failure is
+// only reported: the first case then makes that run itself and says why it fails.
+void prepare_in_children(const ValidateArgs& a, const std::vector<std::string>& parts) {
+  run_in_children<std::string>(
+      a.jobs, parts, [&](const std::string& part) { return child_arguments(a, "--prepare", part); },
+      [](const std::string& part, int status, double seconds) {
+        char line[256];
+        const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+        std::snprintf(line, sizeof line, "shared runs %s: %s, %.0f s", part.c_str(),
+                      ok ? "ready" : "failed (the first case makes them and reports why)", seconds);
+        progress(line);
+      });
 }
 
 void validate(ValidateArgs& a) {
@@ -248,29 +262,16 @@ void validate(ValidateArgs& a) {
       report(*pending[next], now_seconds() - t0);
     }
   } else {
-    const fs::path exe = fs::read_symlink("/proc/self/exe");
-    std::map<pid_t, std::pair<const gap::ValidationCase*, double>> active;
-    while (next < pending.size() || !active.empty()) {
-      while (next < pending.size() && static_cast<int>(active.size()) < a.jobs) {
-        const auto* c = pending[next++];
-        active.emplace(launch(exe, child_arguments(a, "--case", c->id)), std::make_pair(c, now_seconds()));
-      }
-      int status = 0;
-      const pid_t pid = ::waitpid(-1, &status, 0);
-      if (pid < 0) {
-        if (errno == EINTR) continue;
-        throw std::runtime_error("gap validate: waitpid failed");
-      }
-      const auto it = active.find(pid);
-      if (it == active.end()) continue;
-      const auto [c, t0] = it->second;
-      active.erase(it);
-      if (!gap::finished_case(out, *c)) {
-        const std::string why = WIFEXITED(status) ? "exit status " + std::to_string(WEXITSTATUS(status)) : "killed";
-        failed.emplace_back(c->id, error_of(out, c->id, why));
-      }
-      report(*c, now_seconds() - t0);
-    }
+    const std::vector<const gap::ValidationCase*> rest(pending.begin() + static_cast<std::ptrdiff_t>(next), pending.end());
+    run_in_children<const gap::ValidationCase*>(
+        a.jobs, rest, [&](const gap::ValidationCase* const& c) { return child_arguments(a, "--case", c->id); },
+        [&](const gap::ValidationCase* const& c, int status, double seconds) {
+          if (!gap::finished_case(out, *c)) {
+            const std::string why = WIFEXITED(status) ? "exit status " + std::to_string(WEXITSTATUS(status)) : "killed";
+            failed.emplace_back(c->id, error_of(out, c->id, why));
+          }
+          report(*c, seconds);
+        });
   }
 
   std::vector<gap::CaseOutcome> outcomes;
