@@ -226,9 +226,8 @@ std::vector<Comparand> predict(const Signature& s, const std::vector<Comparand>&
     if (!at || !neutral) continue;
     c.simulated += at->value - neutral->value;
     if (const auto shift = shift_standard_error(s, key, theta)) c.shift_se = std::hypot(c.shift_se, *shift);
-    // The se moves by the signature's change too, so theta = neutral gives the baseline back exactly.
-    if (at->standard_error && neutral->standard_error)
-      c.simulated_se = std::max(0.0, c.simulated_se.value_or(0.0) + *at->standard_error - *neutral->standard_error);
+    // The se stays the baseline's (method 3): moving it with the probes' se let a fit win by widening
+    // its own error bars.
   }
   return out;
 }

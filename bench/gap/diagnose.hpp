@@ -19,12 +19,20 @@
 // 3. Re-calibration with the effect's parameter free: the predicted simulated value of each
 //    observable at theta is the baseline's plus the signature's change from its neutral value,
 //      s_i(theta) = s_i + [g_i(theta) - g_i(neutral)],   g_i piecewise linear (signature.hpp),
-//    with se_sim,i(theta) = se_sim,i + [se_g,i(theta) - se_g,i(neutral)] alike (>= 0); chi2(theta) = sum z_i(theta)^2 is minimised over the
-//    range by a scan of 401 points in the probe coordinate (t or log t) followed by GSL's Brent
+//    with se_sim,i (and its dof) the baseline's: the effect moves the means only. chi2(theta) =
+//    sum z_i(theta)^2 is minimised over the range by a scan of 401 points in the probe coordinate (t or log t) followed by GSL's Brent
 //    minimiser on the scan's best cell. A scan first because a piecewise-linear chi2 of several
 //    observables can have several minima, which a bracketing minimiser alone would miss; Brent then
 //    finds the kink or the smooth minimum inside the cell. A discrete parameter (a choice, or
 //    shape_level's whole steps): chi2 at each probe, the smallest wins.
+//    The se once moved with the probes' too, se_sim,i + [se_g,i(theta) - se_g,i(neutral)], for an
+//    effect that changes the spread of the piles. But a probe's se from 3-5 repeats is itself off by
+//    a third or more, and the fit then chose the probe with the widest error bars: on the paper's
+//    repose at default fidelity (seventh session) fit_band = -0.1 "explained" part of the gap
+//    (chi2 15.4 -> 11.4 predicted) while moving the mean angle away from the measurement (34.7 ->
+//    35.2 deg against 26.45), its probe's se being 1.01 deg against the neutral's 0.62. A confirming
+//    run measures the spread at theta* with its own piles, so a real change of spread still counts
+//    there.
 // 4. Confirming run: for the `confirm` best effects (by the predicted score), the tests run again at
 //    theta* with a different seed (confirm_seed); its chi2 is gap_after, the interpolated one is kept
 //    as gap_after_predicted. Unconfirmed effects report the predicted one as gap_after.

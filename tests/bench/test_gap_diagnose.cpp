@@ -2,6 +2,7 @@
 // bench/gap/signature.hpp) on hand-made signatures: interpolation, re-calibration, the AIC score,
 // the delta-method standard error, ranking and the verdict. No simulation runs here.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -168,6 +169,29 @@ TEST_CASE("A signature's change has the se of its paired repeats, or of independ
   const double d = 2.0 * predicted[0].z() / predicted[0].sigma();
   CHECK(total_gap(predicted).se == Approx(std::abs(d) * std::sqrt(0.4 * 0.4 + 0.5)));
   CHECK(total_gap(predicted).chi2 == total_gap({without}).chi2);
+}
+
+TEST_CASE("The re-calibration moves the means only: a probe with wider error bars does not win by them", "[unit]") {
+  // The paper's repose at default fidelity (seventh session): the neutral probe 34.45 +- 0.62, the band
+  // moved down (-0.1) 34.92 +- 1.01, up (+0.1) 32.87 +- 0.76; the baseline 34.72 +- 0.58 (5 piles)
+  // against 26.45 +- 0.127. Moving the se with the probes chose -0.1, away from the measurement.
+  const auto p = number_parameter("band_shift", 0.0, -0.1, 0.1);
+  Signature s = linear_signature("fit_band", "repose", p, {"angle"}, {34.45}, {0.0}, {0.0, -0.1, 0.1}, 0.62);
+  s.probes[1].observables.at("repose.angle") = sv(34.92, 1.01);
+  s.probes[2].observables.at("repose.angle") = sv(32.87, 0.76);
+  std::sort(s.probes.begin() + 1, s.probes.end(),
+            [](const SignatureProbe& a, const SignatureProbe& b) { return number_of(a.value) < number_of(b.value); });
+  std::vector<Comparand> baseline{comparand("repose", "angle", 26.45, 0.57 / std::sqrt(20.0), 34.72, 0.58)};
+  baseline[0].simulated_dof = 4.0;
+  baseline[0].measured_dof = 19.0;
+  const auto fit = recalibrate(s, baseline);
+  CHECK(number_of(fit.value) == Approx(0.1));
+  CHECK(fit.predicted[0].simulated == Approx(34.72 - 1.58));
+  CHECK(*fit.predicted[0].simulated_se == 0.58);  // the baseline's
+  CHECK(fit.chi2 < baseline[0].z() * baseline[0].z());
+  // At -0.1 the mean moves away, and nothing else changes: a larger chi2 than before.
+  const auto away = predict(s, baseline, -0.1);
+  CHECK(std::abs(away[0].z()) > std::abs(baseline[0].z()));
 }
 
 TEST_CASE("The re-calibration finds the parameter that closes a gap between two probes", "[unit]") {
