@@ -261,7 +261,8 @@ Recalibration recalibrate(const Signature& s, const std::vector<Comparand>& base
 double aic_score(double chi2_before, double chi2_after) { return chi2_before - chi2_after - 2.0; }
 
 RankedEffect assess(const Signature& s, const std::vector<Comparand>& baseline,
-                    const std::optional<std::vector<Comparand>>& confirmed) {
+                    const std::optional<std::vector<Comparand>>& confirmed,
+                    const std::optional<std::vector<Comparand>>& reference) {
   RankedEffect r;
   r.effect = s.effect;
   r.stage = s.stage;
@@ -275,7 +276,8 @@ RankedEffect assess(const Signature& s, const std::vector<Comparand>& baseline,
   const auto& after = confirmed ? *confirmed : fit.predicted;
   r.gap_after = total_gap(after);
   r.after = after;
-  r.score = aic_score(r.gap_before.chi2, r.gap_after.chi2);
+  if (confirmed && reference) r.confirm_reference = total_gap(*reference);
+  r.score = aic_score(r.confirm_reference ? r.confirm_reference->chi2 : r.gap_before.chi2, r.gap_after.chi2);
   r.explains = r.score > 0.0;
   r.significant = r.score > significant_score;
   std::vector<std::pair<double, std::string>> moved;
@@ -337,8 +339,12 @@ std::string verdict(const WhereReport& where, const std::vector<RankedEffect>& r
     if (r.selected) significant.push_back(&r);
   auto describe = [](const RankedEffect& r) {
     return r.effect + " (" + r.stage + ", " + r.parameter + " = " + value_text(r.value) + (r.unit.empty() || r.unit == "1" ? "" : " " + r.unit) +
-           ": score " + format("%.1f", r.score) + ", chi2 " + format("%.1f", r.gap_before.chi2) + " -> " +
-           format("%.1f", r.gap_after.chi2) + (r.confirmed ? " confirmed" : " predicted") + ")";
+           ": score " + format("%.1f", r.score) + ", chi2 " +
+           (r.confirm_reference ? format("%.1f", r.confirm_reference->chi2) + " -> " + format("%.1f", r.gap_after.chi2) +
+                                      " at the confirming seed (baseline " + format("%.1f", r.gap_before.chi2) + ")"
+                                : format("%.1f", r.gap_before.chi2) + " -> " + format("%.1f", r.gap_after.chi2) +
+                                      (r.confirmed ? " confirmed" : " predicted")) +
+           ")";
   };
   if (!implausible) {
     std::string v = "no significant gap: no test is implausible (max |z| <= " + format("%g", implausibility_cutoff) + ")";
@@ -474,7 +480,25 @@ Diagnosis diagnose(const MeasurementSet& measured_in, const DiagnoseOptions& o) 
   for (const auto& s : d.signatures) d.ranking.push_back(assess(s, d.counted));
   rank(d.ranking);
 
-  // Confirming runs for the best K by the predicted score.
+  // Confirming runs for the best K by the predicted score, each paired with a neutral twin at the
+  // confirming seed (method 4).
+  std::map<std::string, nlohmann::json> confirm_neutral;  // by test, run once
+  auto reference_of = [&](const Signature& sig, std::string& failure) {
+    std::vector<Comparand> reference = d.counted;
+    std::vector<std::string> ignored;
+    for (const auto& t : sig.tests) {
+      try {
+        if (!confirm_neutral.count(t)) {
+          log("confirm neutral " + t);
+          confirm_neutral[t] = run_or_reuse(t, run_options(t, setup_sets(t), o.runs / "confirm" / "neutral" / t, d.confirm_seed));
+        }
+        replace_with_result(reference, t, confirm_neutral[t], ignored);
+      } catch (const std::exception& e) {
+        failure += (failure.empty() ? "" : "; ") + t + " (neutral): " + e.what();
+      }
+    }
+    return reference;
+  };
   int confirmed = 0;
   for (auto& r : d.ranking) {
     if (confirmed >= o.confirm) break;
@@ -485,10 +509,15 @@ Diagnosis diagnose(const MeasurementSet& measured_in, const DiagnoseOptions& o) 
     auto comps = recalibrate(*sig, d.counted).predicted;
     std::vector<std::string> missing;
     std::string failure;
+    const auto reference = reference_of(*sig, failure);
     for (const auto& t : sig->tests) {
+      if (!failure.empty()) break;
       log("confirm " + r.effect + "=" + value_folder(r.value) + " " + t);
       auto run = run_options(t, probe_sets(effect, r.value, t, sro),
                              o.runs / "confirm" / r.effect / value_folder(r.value) / t, d.confirm_seed);
+      if (remeasures(effect, t) && confirm_neutral.count(t) && confirm_neutral[t].contains("out"))
+        run.sets.push_back(assign("measurement.piles_from",
+                                  fs::absolute(confirm_neutral[t]["out"].get<std::string>()).string()));
       try {
         replace_with_result(comps, t, run_or_reuse(t, run), missing);
       } catch (const std::exception& e) {
@@ -500,7 +529,7 @@ Diagnosis diagnose(const MeasurementSet& measured_in, const DiagnoseOptions& o) 
       continue;
     }
     const std::string note = r.note;
-    r = assess(*sig, d.counted, comps);
+    r = assess(*sig, d.counted, comps, reference);
     r.note = note;
     if (!missing.empty()) {
       std::string list;
@@ -597,6 +626,7 @@ nlohmann::json diagnosis_json(const Diagnosis& d) {
                        {"gap_before", r.gap_before.chi2},
                        {"gap_after", r.gap_after.chi2},
                        {"gap_after_predicted", r.gap_after_predicted.chi2},
+                       {"confirm_reference_gap", r.confirm_reference ? nlohmann::json(r.confirm_reference->chi2) : nlohmann::json()},
                        {"gap_after_se", r.gap_after.se},
                        {"rms_z_before", r.gap_before.rms_z},
                        {"rms_z_after", r.gap_after.rms_z},
@@ -648,11 +678,15 @@ std::string ranking_table(const Diagnosis& d) {
       if (r.moved.size() > 4) out << "; ...";
       out << '\n';
     }
+    if (r.confirm_reference)
+      out << "       confirmed at seed " << d.confirm_seed << ": chi2 " << format("%.2f", r.confirm_reference->chi2)
+          << " (neutral twin) -> " << format("%.2f", r.gap_after.chi2) << '\n';
     if (!r.note.empty()) out << "       note: " << r.note << '\n';
   }
   out << "(score = chi2_before - chi2_after - 2, delta AIC; explains above 0, significant above "
       << format("%g", significant_score) << "; chi2 after is a confirming run at seed " << d.confirm_seed
-      << " where marked confirmed in --json, else predicted)\n\nverdict: " << d.verdict << '\n';
+      << " where marked confirmed in --json, its score taken against the neutral twin at that seed "
+         "(confirm_reference_gap), else predicted)\n\nverdict: " << d.verdict << '\n';
   return out.str();
 }
 

@@ -35,7 +35,16 @@
 //    there.
 // 4. Confirming run: for the `confirm` best effects (by the predicted score), the tests run again at
 //    theta* with a different seed (confirm_seed); its chi2 is gap_after, the interpolated one is kept
-//    as gap_after_predicted. Unconfirmed effects report the predicted one as gap_after.
+//    as gap_after_predicted. Unconfirmed effects report the predicted one as gap_after. The
+//    confirmed score is paired like the signatures: a neutral twin runs at the confirming seed too
+//    (RUNS/confirm/neutral/TEST, shared by every confirmed effect; an observation effect's repose
+//    run re-measures its piles), and
+//      score_confirmed = chi2(neutral twin at confirm_seed) - chi2(theta* at confirm_seed) - 2.
+//    Scoring the confirming run against the baseline instead compared two independent samples: when
+//    the baseline's piles had drawn a high chi2 by chance (which is when the where-part sees a gap),
+//    almost any new sample scored lower. Measured in the full suite (seventh session): a
+//    restitution-only effect (camera_axis_offset -50) whose synthetic repose drew |z| 3.3 by chance
+//    was answered camera_tilt, predicted 25.5 -> 23.5 (no gain), "confirmed" 25.5 -> 11.7 (score 11.8).
 // 5. Score: the drop in Akaike's information criterion for one extra parameter (Akaike 1974, "A new
 //    look at the statistical model identification"; with Gaussian z, -2 log L = chi2 + const):
 //      score = Delta AIC = chi2_before - chi2_after - 2 k,   k = 1 (also for a choice: one parameter).
@@ -44,7 +53,8 @@
 //    worse has essentially no support. Under no effect, chi2_before - chi2_after of one fitted
 //    parameter is about chi2 with 1 degree of freedom, so P(score > 10) = P(chi2_1 > 12) = 5e-4 per
 //    effect, about 0.6 % for the 11 of the catalogue together: a control almost never has one.
-//    Effects are ranked by score (confirmed or predicted), highest first.
+//    Effects are ranked by score (confirmed, i.e. paired at the confirming seed, or predicted),
+//    highest first.
 // 6. How far: z before and after per observable, and the totals before and after with the
 //    replicate standard error of chi2 by the delta method on the simulated values' standard errors
 //    (the measurement is held fixed: this is the uncertainty from the simulations),
@@ -152,6 +162,8 @@ struct RankedEffect {
   bool significant = false;     ///< score > significant_score
   bool confirmed = false;       ///< gap_after is from a confirming run
   GapTotal gap_before, gap_after, gap_after_predicted;
+  /// The neutral twin at the confirming seed: the confirmed score's "before" (method 4).
+  std::optional<GapTotal> confirm_reference;
   std::vector<ObservableShift> observables;  ///< every counted observable
   std::vector<std::string> moved;  ///< observables the effect moves, with z before -> after
   std::string note;                ///< e.g. "touches no measured test", or why the confirmation failed
@@ -162,8 +174,11 @@ struct RankedEffect {
 
 /// The ranking entry of one effect from its signature (and, if given, the comparands of its
 /// confirming run at the re-calibrated value), before ranking.
+/// `reference`: the comparands of the neutral twin at the confirming seed (method 4); with it the
+/// confirmed score is chi2(reference) - chi2(confirmed) - 2.
 RankedEffect assess(const Signature& signature, const std::vector<Comparand>& baseline,
-                    const std::optional<std::vector<Comparand>>& confirmed = std::nullopt);
+                    const std::optional<std::vector<Comparand>>& confirmed = std::nullopt,
+                    const std::optional<std::vector<Comparand>>& reference = std::nullopt);
 /// Sorts by score, highest first (ties: by name).
 void rank(std::vector<RankedEffect>& ranking);
 /// Method 7 on a ranked list: marks `selected` and fills `score_given_selected`.

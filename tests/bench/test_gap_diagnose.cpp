@@ -194,6 +194,27 @@ TEST_CASE("The re-calibration moves the means only: a probe with wider error bar
   CHECK(std::abs(away[0].z()) > std::abs(baseline[0].z()));
 }
 
+TEST_CASE("A confirmed score is paired: against the neutral twin at the confirming seed, not the baseline", "[unit]") {
+  // The baseline's sample drew z = 5 by chance; at the confirming seed the neutral twin reads z = 0.5 and
+  // the effect z = 0.4: the effect did nothing, which the paired score says (-1.9), where a score
+  // against the baseline would have called it significant (22.8).
+  const auto p = number_parameter("tilt_deg", 0.0, -3.0, 3.0, "deg");
+  const auto s = linear_signature("camera_tilt", "repose", p, {"angle"}, {25.0}, {0.0}, {0.0, -3.0, 3.0}, 0.8);
+  const std::vector<Comparand> baseline{comparand("repose", "angle", 30.0, 0.6, 25.0, 0.8)};
+  REQUIRE(baseline[0].z() == Approx(5.0));
+  const std::vector<Comparand> reference{comparand("repose", "angle", 30.0, 0.6, 29.5, 0.8)};
+  const std::vector<Comparand> confirmed{comparand("repose", "angle", 30.0, 0.6, 29.6, 0.8)};
+  const auto paired = assess(s, baseline, confirmed, reference);
+  CHECK(paired.confirmed);
+  REQUIRE(paired.confirm_reference);
+  CHECK(paired.confirm_reference->chi2 == Approx(0.25));
+  CHECK(paired.score == Approx(0.25 - 0.16 - 2.0));
+  CHECK_FALSE(paired.significant);
+  CHECK(paired.gap_before.chi2 == Approx(25.0));  // the baseline's gap is still reported
+  const auto unpaired = assess(s, baseline, confirmed);
+  CHECK(unpaired.score == Approx(25.0 - 0.16 - 2.0));
+}
+
 TEST_CASE("The re-calibration finds the parameter that closes a gap between two probes", "[unit]") {
   // One observable, linear in the surface energy between 0 and 0.5: measured where gamma = 0.137.
   const auto p = number_parameter("surface_energy", 0.0, 0.0, 0.5, "J/m^2");
