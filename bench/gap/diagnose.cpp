@@ -451,7 +451,7 @@ Diagnosis diagnose(const MeasurementSet& measured_in, const DiagnoseOptions& o) 
   }
   d.where = locate_gap(measured, d.baseline);
   if (const auto r = d.baseline.find("repose"); r != d.baseline.end())
-    d.consistency = check_parameters(r->second, o.calibrated, measured, d.where);
+    d.consistency = check_parameters(r->second, o.calibrated, measured_in, d.where);  // every measurement, even of tests left out
   d.counted = comparands(d.where);
   d.gap_before = total_gap(d.counted);
 

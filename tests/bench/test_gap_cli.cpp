@@ -108,12 +108,25 @@ TEST_CASE("gap diagnose compares the paper's measurements with given results and
   TemporaryFolder folder;
   std::filesystem::create_directories(folder.path / "repose");
   std::ofstream(folder.path / "repose" / "result.json")
-      << R"({"test": "repose", "mean": 30.0, "sd": 1.0, "n": 5})";
+      << R"({"test": "repose", "mean": 30.0, "sd": 1.0, "n": 5,
+             "inputs": {"stalk_stalk": {"restitution": 0.45, "static_friction": 0.47, "rolling_friction": 0.16},
+                        "stalk_steel": {"restitution": 0.56, "static_friction": 0.62, "rolling_friction": 0.16}}})";
   const auto r = run_calbench("gap diagnose paper --effects none --results \"" + folder.path.string() + "\"");
   INFO(r.err);
   REQUIRE(r.status == 0);
   CHECK_THAT(r.out, Contains("repose") && Contains("26.45") && Contains("IMPLAUSIBLE"));
   CHECK_THAT(r.out, Contains("compression.youngs_modulus") && Contains("incline.static_friction"));
+  // The parameter check: the stalk-steel friction is Table 1's measurement, whose test was not run here.
+  CHECK_THAT(r.out, Contains("the model's parameters against their independent measurements") &&
+                        Contains("undetermined (the incline test was not run)"));
+  const auto only = run_calbench("gap diagnose paper --effects none --tests repose --json --results \"" +
+                                 folder.path.string() + "\"");
+  REQUIRE(only.status == 0);
+  // --tests leaves the other tests unsimulated, not unmeasured: Table 1 still counts as measured.
+  const auto checks = nlohmann::json::parse(only.out)["consistency"];
+  REQUIRE(checks.size() == 6);
+  CHECK(checks[4]["parameter"] == "contact.stalk_steel.static_friction");
+  CHECK(checks[4]["measured"] == 0.62);
   const auto bad = run_calbench("gap synth --effect wet=1 --out x.toml", {folder.path.string()});
   CHECK(bad.status == 2);
   CHECK_THAT(bad.err, Contains("no effect called 'wet'"));
