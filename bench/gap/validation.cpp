@@ -242,9 +242,14 @@ double CaseOutcome::chi2_after() const {
   return ranking.front().chi2_after;
 }
 
+double CaseOutcome::chi2_before_answer() const {
+  return answer() != "none" && ranking.front().chi2_reference ? *ranking.front().chi2_reference : chi2_before;
+}
+
 double CaseOutcome::gap_removed() const {
-  if (!(chi2_before > 0.0)) return 0.0;
-  return (chi2_before - chi2_after()) / chi2_before;
+  const double before = chi2_before_answer();
+  if (!(before > 0.0)) return 0.0;
+  return (before - chi2_after()) / before;
 }
 
 std::optional<int> CaseOutcome::hidden_rank() const {
@@ -261,7 +266,8 @@ nlohmann::json outcome_json(const CaseOutcome& o) {
                        {"score", r.score},
                        {"significant", r.significant},
                        {"confirmed", r.confirmed},
-                       {"chi2_after", r.chi2_after}});
+                       {"chi2_after", r.chi2_after},
+                       {"chi2_reference", r.chi2_reference ? nlohmann::json(*r.chi2_reference) : nlohmann::json()}});
   auto j = case_json(o.validation_case);
   j["ranking"] = ranking;
   j["implausible_tests"] = o.implausible_tests;
@@ -301,6 +307,7 @@ CaseOutcome outcome_from_json(const nlohmann::json& j, const std::string& source
       a.significant = r.at("significant").get<bool>();
       a.confirmed = r.at("confirmed").get<bool>();
       a.chi2_after = r.at("chi2_after").get<double>();
+      if (r.contains("chi2_reference") && r["chi2_reference"].is_number()) a.chi2_reference = r["chi2_reference"].get<double>();
       o.ranking.push_back(std::move(a));
     }
     o.implausible_tests = j.at("implausible_tests").get<std::vector<std::string>>();
@@ -415,13 +422,14 @@ nlohmann::json validation_json(const std::vector<CaseOutcome>& outcomes, const V
           {"rule",
            "answer = top-ranked effect if significant (delta AIC > 10), else none; top2 = hidden effect among the first "
            "two significant; false alarm = a control whose answer is not none; gap_removed = (chi2_before - "
-           "chi2_after) / chi2_before of the answer, 0 for none"}};
+           "chi2_after) / chi2_before of the answer, chi2_before the neutral twin's at the confirming seed where "
+           "the answer was confirmed, 0 for none"}};
 }
 
 std::string cases_csv(const std::vector<CaseOutcome>& outcomes) {
   std::ostringstream out;
   out << "id,effect,value,strength,seed,answer,hit,hidden_rank,answer_score,significant,implausible_tests,"
-         "chi2_before,chi2_after,gap_removed,n_observables,seconds\n";
+         "chi2_before,chi2_after,gap_removed,n_observables,seconds,chi2_before_answer\n";
   for (const auto& o : outcomes) {
     const auto& c = o.validation_case;
     const auto rank = o.hidden_rank();
@@ -431,7 +439,8 @@ std::string cases_csv(const std::vector<CaseOutcome>& outcomes) {
         << ',' << (o.ranking.empty() ? "" : format("%.6g", o.ranking.front().score)) << ','
         << csv_field(join(o.significant(), ";")) << ',' << csv_field(join(o.implausible_tests, ";")) << ','
         << format("%.6g", o.chi2_before) << ',' << format("%.6g", o.chi2_after()) << ','
-        << format("%.6g", o.gap_removed()) << ',' << o.n_observables << ',' << format("%.1f", o.seconds) << '\n';
+        << format("%.6g", o.gap_removed()) << ',' << o.n_observables << ',' << format("%.1f", o.seconds) << ','
+        << format("%.6g", o.chi2_before_answer()) << '\n';
   }
   return out.str();
 }
@@ -491,7 +500,9 @@ std::string validation_summary(const std::vector<CaseOutcome>& outcomes, const V
                             : "  miss ")
         << ' ' << c.id << ": " << a;
     if (!o.ranking.empty()) out << " (top " << o.ranking.front().effect << format(" %.1f", o.ranking.front().score) << ")";
-    out << ", chi2 " << format("%.1f", o.chi2_before) << " -> " << format("%.1f", o.chi2_after()) << ", "
+    out << ", chi2 " << format("%.1f", o.chi2_before_answer()) << " -> " << format("%.1f", o.chi2_after())
+        << (o.chi2_before_answer() != o.chi2_before ? " paired (baseline " + format("%.1f", o.chi2_before) + ")" : "")
+        << ", "
         << format("%.0f %%", 100.0 * o.gap_removed()) << ", " << format("%.0f s", o.seconds);
     if (const auto rank = o.hidden_rank(); rank && !c.control()) out << ", hidden effect ranked " << *rank;
     out << '\n';
@@ -615,7 +626,8 @@ CaseOutcome run_validation_case(const ValidationCase& c, const PlannedSuite& sui
   CaseOutcome o;
   o.validation_case = c;
   for (const auto& r : diagnosis.ranking)
-    o.ranking.push_back({r.effect, to_json(r.value), r.score, r.significant, r.confirmed, r.gap_after.chi2});
+    o.ranking.push_back({r.effect, to_json(r.value), r.score, r.significant, r.confirmed, r.gap_after.chi2,
+                         r.confirm_reference ? std::optional<double>(r.confirm_reference->chi2) : std::nullopt});
   for (const auto& t : diagnosis.where.tests)
     if (t.implausible()) o.implausible_tests.push_back(t.test);
   o.verdict = diagnosis.verdict;

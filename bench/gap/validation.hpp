@@ -39,7 +39,9 @@
 // A confusion matrix (rows: hidden effect, and "control"; columns: the answer, with "none"), false
 // alarms (controls whose answer is not "none"), and per case the gap removed by the answer,
 //   removed = (chi2_before - chi2_after) / chi2_before   (0 when the answer is "none"),
-// with chi2_after the confirming run's where there is one (diagnose.hpp step 4).
+// with chi2_after the confirming run's where there is one (diagnose.hpp step 4), and then, to
+// compare like with like, chi2_before the neutral twin's at the confirming seed (the paired
+// reference of the confirmed score) rather than the baseline's, which is another sample.
 //
 // Files under DIR: cases/ID/measurements.toml (what the diagnosis saw), cases/ID/outcome.json
 // (written last: a case with one is done and not run again), runs/ (the diagnosis' run cache:
@@ -106,6 +108,7 @@ struct RankedAnswer {
   bool significant = false;
   bool confirmed = false;
   double chi2_after = 0.0;
+  std::optional<double> chi2_reference;  ///< the neutral twin's at the confirming seed, when confirmed
 };
 
 /// What the diagnosis answered on one case (read back from outcome.json on a resume).
@@ -120,7 +123,9 @@ struct CaseOutcome {
   std::string answer() const;            ///< top-ranked significant effect, or "none"
   std::vector<std::string> significant() const;  ///< significant effects, best first
   double chi2_after() const;             ///< the answer's chi2_after; chi2_before for "none"
-  double gap_removed() const;            ///< (before - after) / before; 0 for "none" or no gap
+  /// What the answer's chi2_after is compared with: its paired reference where confirmed, else chi2_before.
+  double chi2_before_answer() const;
+  double gap_removed() const;            ///< (before - after) / before, paired where confirmed; 0 for "none" or no gap
   std::optional<int> hidden_rank() const;  ///< 1-based rank of the hidden effect, if ranked
 };
 

@@ -39,7 +39,7 @@ ValidationCase control_case(int k) {
 }
 
 RankedAnswer ranked(const std::string& effect, double score, double chi2_after) {
-  return {effect, 1.0, score, score > 10.0, true, chi2_after};
+  return {effect, 1.0, score, score > 10.0, true, chi2_after, std::nullopt};
 }
 
 CaseOutcome outcome(ValidationCase c, std::vector<RankedAnswer> ranking, double chi2_before) {
@@ -86,6 +86,16 @@ TEST_CASE("The answer is the top-ranked effect only when it is significant, and 
   CHECK(cases[3].answer() == "none");
   CHECK(cases[4].answer() == "rolling_model");
   CHECK(outcome(control_case(3), {}, 0).gap_removed() == 0);  // no gap: nothing to remove, no division by zero
+  // A confirmed answer removes its share of its paired reference (the neutral twin at the confirming
+  // seed, 40), not of the baseline's chi2 (100), another sample; and the reference reads back.
+  auto paired = ranked("tilt_rate", 25.0, 10.0);
+  paired.chi2_reference = 40.0;
+  const auto o = outcome(cases[0].validation_case, {paired}, 100.0);
+  CHECK(o.chi2_before_answer() == 40.0);
+  CHECK(o.gap_removed() == Approx(0.75));
+  const auto back = outcome_from_json(nlohmann::json::parse(outcome_json(o).dump()), "outcome.json");
+  CHECK(back.ranking.front().chi2_reference == 40.0);
+  CHECK(back.gap_removed() == Approx(0.75));
 }
 
 TEST_CASE("Top-1, top-2, false alarms and the gap removed are counted over the right cases", "[unit]") {
