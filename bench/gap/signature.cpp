@@ -16,6 +16,9 @@ bool same_inputs(const nlohmann::json& r, const std::string& test, const lab::La
   if (!r.contains("sets") || r["sets"] != nlohmann::json(o.sets)) return false;
   if (!r.contains("seed") || !r["seed"].is_number_unsigned() || r["seed"].get<std::uint64_t>() != o.seed) return false;
   if (r.value("quick", !o.quick) != o.quick) return false;
+  // A pile's trajectory depends on the thread count (the order of the force sums), so a run made
+  // with another one is another sample: reusing it would break the pairing of same-seed runs.
+  if (r.value("threads", 0) != o.threads) return false;
   nlohmann::json sources = r.value("config_sources", nlohmann::json::array());
   const std::size_t expected = o.config_file.empty() ? 1 : 2;
   if (!sources.is_array() || sources.size() != expected) return false;
@@ -65,6 +68,7 @@ nlohmann::json run_or_reuse(const std::string& test, const lab::LabRunOptions& o
                                  {"sets", options.sets},
                                  {"seed", options.seed},
                                  {"quick", options.quick},
+                                 {"threads", options.threads},
                                  {"config_file", options.config_file}};
   const fs::path failed = options.out / "failed.json";
   if (!options.out.empty() && fs::exists(failed)) {

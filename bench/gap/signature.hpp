@@ -38,8 +38,9 @@
 namespace calbench::gap {
 
 /// Runs lab test `test` into `options.out`, or returns the result.json already there if it was
-/// written by the same test with the same --set overrides (in order), seed, fidelity and config
-/// file; a result.json that differs in any of these is run again (and replaced). So a re-run of a
+/// written by the same test with the same --set overrides (in order), seed, fidelity, thread count
+/// (a pile depends on it, so same-seed runs pair only at one) and config file; a result.json that
+/// differs in any of these is run again (and replaced). So a re-run of a
 /// diagnosis, or many diagnoses against one baseline, pays for each simulation once. A run that
 /// failed (the lab test threw: a pile the images cannot measure, a stalk that never slides) leaves
 /// `failed.json` with the same inputs and its message, and the same call throws that message again

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -409,5 +410,23 @@ TEST_CASE("A run that failed is remembered with its inputs and not simulated aga
   // Other inputs are not answered from it.
   run.seed = 7;
   CHECK_THROWS_WITH(run_or_reuse("incline", run), !Contains("cached"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("A cached run is reused at its own thread count only: a pile at another one is another sample", "[unit]") {
+  const auto dir = std::filesystem::temp_directory_path() / ("calbench_threads_run_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  lab::LabRunOptions run;
+  run.out = dir / "incline";
+  run.quick = true;
+  run.sets = {"no_such_key=1"};  // were it run, the lab test would refuse it before simulating
+  std::filesystem::create_directories(run.out);
+  const nlohmann::json cached = {{"test", "incline"},  {"sets", run.sets},  {"seed", 1},
+                                 {"quick", true},      {"threads", 1},      {"config_sources", {"embedded:lab/incline.toml"}},
+                                 {"mean", 0.42}};
+  std::ofstream(run.out / "result.json") << cached.dump();
+  CHECK(run_or_reuse("incline", run)["mean"] == 0.42);
+  run.threads = 2;
+  CHECK_THROWS_WITH(run_or_reuse("incline", run), Contains("no_such_key"));  // run, not reused
   std::filesystem::remove_all(dir);
 }
