@@ -99,9 +99,11 @@ void replace_with_result(std::vector<Comparand>& cs, const std::string& test, co
   }
 }
 
-bool from_run(const nlohmann::json& r, std::uint64_t seed, bool quick, const std::vector<std::string>& sets,
+bool from_run(const nlohmann::json& r, std::uint64_t seed, bool quick, int threads, const std::vector<std::string>& sets,
               const std::string& config_file) {
   if (!r.is_object() || !r.contains("seed") || !r["seed"].is_number_unsigned()) return false;
+  // As run_or_reuse's cache: a run at another thread count is another sample, no same-seed twin.
+  if (r.value("threads", 0) != threads) return false;
   const auto sources = r.value("config_sources", nlohmann::json::array());
   const bool same_config = config_file.empty() ? sources.size() == 1 : sources.size() == 2 && sources.back() == config_file;
   return r["seed"].get<std::uint64_t>() == seed && r.value("quick", !quick) == quick &&
@@ -441,7 +443,7 @@ Diagnosis diagnose(const MeasurementSet& measured_in, const DiagnoseOptions& o) 
     if (!registered.count(t)) continue;
     if (const auto given = o.baseline.find(t); given != o.baseline.end()) {
       d.baseline[t] = given->second;
-      if (from_run(given->second, o.seed, o.quick, setup_sets(t), setup_config(t))) neutral[t] = given->second;
+      if (from_run(given->second, o.seed, o.quick, o.threads, setup_sets(t), setup_config(t))) neutral[t] = given->second;
       continue;
     }
     if (!o.run_missing_baseline) continue;

@@ -314,7 +314,7 @@ Pour pour(const Settings& s, std::uint64_t seed, int threads, const std::functio
       ++next;
     }
     empty_waves = next == before ? empty_waves + 1 : 0;
-    if (empty_waves > 50) {  // 0.5 s without a place in the zone: the column reaches the factory
+    if (empty_waves * chunk > 0.5) {  // 0.5 s without a place in the zone: the column reaches the factory
       if (next == 0)
         throw std::invalid_argument("bulk pour: no stalk fits in the insertion zone; raise bulk.fill_height_mm or "
                                     "widen bulk.container_diameter_mm");
