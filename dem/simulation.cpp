@@ -263,6 +263,8 @@ void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
   const bool kick = half_dt > 0.0;
   // Only the EPSD rolling model reads the pair's rolling inertia; skip its divisions otherwise.
   const bool needs_rolling_inertia = std::holds_alternative<contact::rolling::EpsdRolling>(law_.rolling);
+  const bool needs_body_arms = law_.needs_body_arms();
+  const Vec3* const clump_centre = clumps_.position.data();
   auto& clumps = clumps_;
   const bool has_bonds = !bonds_.empty();
   std::size_t broken_bonds = 0;
@@ -302,6 +304,7 @@ void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
     const double* const mass = s.mass.data();
     const char* const is_fixed = s.fixed.data();
     const int* const material_index = s.material.data();
+    const int* const body_of = s.body.data();
     const std::uint32_t* const row_offsets = offsets.data();
     const std::uint32_t* const partners = list.data();
     contact::ContactHistory* const pair_history = history.data();
@@ -353,15 +356,26 @@ void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
           rolling_inertia = fixed_i ? rolling_j : is_fixed[j] ? rolling_i : rolling_i * rolling_j / (rolling_i + rolling_j);
         }
         const double effective_radius = ri * rj / reach;
+        double body_arm_i = 0.0, body_arm_j = 0.0;
+        if (needs_body_arms) {
+          // The contact point is xi - arm_i n; its distance from each body's centre of mass.
+          const int bi = body_of[i], bj = body_of[j];
+          body_arm_i = bi < 0 ? arm_i : (xi - clump_centre[bi] - arm_i * normal).norm();
+          body_arm_j = bj < 0 ? arm_j : (position[j] - clump_centre[bj] + arm_j * normal).norm();
+        }
         const contact::ContactInput in{overlap,
                                        std::sqrt(effective_radius * overlap),
                                        normal,
                                        relative_velocity,
                                        wi - wj,
+                                       wi,
+                                       wj,
                                        effective_radius,
                                        effective_mass,
                                        ri,
                                        rj,
+                                       body_arm_i,
+                                       body_arm_j,
                                        rolling_inertia,
                                        dt,
                                        pair_row + material_index[j]};
@@ -459,14 +473,22 @@ void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
           const double arm = ri - c->overlap;
           const Vec3 relative_velocity =
               s.velocity[i] - arm * s.angular_velocity[i].cross(c->normal) - wall.velocity_at(c->point, t_now);
+          const int body = sphere_body[i];
+          const double body_arm =
+              !needs_body_arms ? 0.0 : body < 0 ? arm : (s.position[i] - clump_centre[body] - arm * c->normal).norm();
+          const Vec3 wall_spin = wall.angular_velocity(t_now);
           const contact::ContactInput in{c->overlap,
                                          std::sqrt(ri * c->overlap),
                                          c->normal,
                                          relative_velocity,
-                                         s.angular_velocity[i] - wall.angular_velocity(t_now),
+                                         s.angular_velocity[i] - wall_spin,
+                                         s.angular_velocity[i],
+                                         wall_spin,
                                          ri,
                                          s.mass[i],
                                          ri,
+                                         0.0,
+                                         body_arm,
                                          0.0,
                                          rolling_inertia_of(s.mass[i], ri),
                                          dt,

@@ -14,9 +14,15 @@ struct ContactInput {
   Vec3 normal;                  ///< unit vector from j towards i
   Vec3 relative_velocity;       ///< [m/s] velocity of i relative to j at the contact point
   Vec3 relative_angular_velocity;  ///< [rad/s] omega_i - omega_j
+  Vec3 angular_velocity_i;      ///< [rad/s] body i's own (a clump's, for its spheres)
+  Vec3 angular_velocity_j;      ///< [rad/s] body j's own; a wall's rotation rate
   double effective_radius;      ///< [m] r* = r_i r_j / (r_i + r_j), eq. (2); r_i for a wall
   double effective_mass;        ///< [kg] m* = (1/m_i + 1/m_j)^-1, eq. (4); m_i for a wall
   double radius_i, radius_j;    ///< [m] radius_j = 0 for a wall
+  /// [m] distance from the contact point to the centre of mass of body i / j (a clump's, for its
+  /// spheres; the sphere's own centre for a free sphere); 0 for a wall. Filled only for a rolling
+  /// model that reads it (ContactLaw::needs_body_arms), else 0.
+  double body_arm_i, body_arm_j;
   double rolling_inertia;       ///< [kg m^2] effective inertia for rolling about the contact (EPSD)
   double time_step;             ///< [s]
   const material::MixedPair* pair;
@@ -37,6 +43,7 @@ struct ContactHistory {
 /// Forces and torques on body i (j receives the reaction, see the torque fields).
 struct ContactOutput {
   double normal_force = 0.0;         ///< [N] along `normal`, positive pushes i away from j
+  double elastic_normal_force = 0.0; ///< [N] the normal axis's part of normal_force (before damping)
   double normal_stiffness = 0.0;     ///< [N/m] S_n of eq. (4), written by the normal axis
   double tangential_damping_factor = 0.0;  ///< [kg^0.5] c_t = factor * sqrt(S_t), from the damping axis
   Vec3 tangential_force = Vec3::Zero();    ///< [N] on i, in the tangent plane

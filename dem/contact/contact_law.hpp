@@ -22,8 +22,11 @@
 #include "dem/contact/normal/hertz.hpp"
 #include "dem/contact/normal/none.hpp"
 #include "dem/contact/rolling/cdt.hpp"
+#include "dem/contact/rolling/edem_standard.hpp"
 #include "dem/contact/rolling/epsd.hpp"
+#include "dem/contact/rolling/liggghts_cdt.hpp"
 #include "dem/contact/rolling/none.hpp"
+#include "dem/contact/rolling/rvd.hpp"
 #include "dem/contact/tangential/mindlin.hpp"
 #include "dem/contact/tangential/none.hpp"
 #include "dem/parameter.hpp"
@@ -34,7 +37,8 @@ using NormalModel = std::variant<normal::HertzNormal, normal::NoneNormal>;
 using DampingModel = std::variant<damping::HertzMindlinDamping, damping::NoneDamping>;
 using TangentialModel = std::variant<tangential::MindlinTangential, tangential::NoneTangential>;
 using RollingModel = std::variant<rolling::ConstantDirectionalTorqueRolling, rolling::EpsdRolling,
-                                  rolling::NoneRolling>;
+                                  rolling::NoneRolling, rolling::EdemStandardRolling, rolling::RvdRolling,
+                                  rolling::LiggghtsCdtRolling>;
 using CohesionModel = std::variant<cohesion::NoneCohesion, cohesion::LinearCohesion, cohesion::JkrCohesion>;
 
 namespace detail {
@@ -49,8 +53,10 @@ inline void dispatch(const Variant& model, F&& f) {
 }
 }  // namespace detail
 
-/// The five axes of a contact model (the defaults are EDEM's Hertz–Mindlin (no slip) with the
-/// constant directional torque rolling friction, i.e. the paper's model).
+/// The five axes of a contact model. The defaults are EDEM's Hertz–Mindlin (no slip) with a
+/// constant torque rolling friction at each sphere's radius (`cdt`), which for free spheres is
+/// EDEM's standard law to O(delta/r) and what the sphere benchmarks run; the lab tests name their
+/// rolling model in their configs (EDEM's standard, `edem_standard`, the paper's, by default).
 struct ContactLaw {
   NormalModel normal = normal::HertzNormal{};
   DampingModel damping = damping::HertzMindlinDamping{};
@@ -67,6 +73,10 @@ struct ContactLaw {
     detail::dispatch(cohesion, [&](const auto& m) { m.evaluate(in, history, out); });
     return out;
   }
+
+  /// Whether the rolling axis reads ContactInput::body_arm_i/j (the contact point's distance from
+  /// each body's centre of mass): the core computes them only then.
+  bool needs_body_arms() const { return std::holds_alternative<rolling::EdemStandardRolling>(rolling); }
 
   /// "normal=hertz damping=hertz_mindlin ..." for manifests and reports.
   std::string describe() const;

@@ -14,7 +14,8 @@ struct HertzNormal {
     const double e_star = in.pair->effective_youngs_modulus;
     const double root = in.contact_radius;
     out.normal_stiffness = 2.0 * e_star * root;
-    out.normal_force += (4.0 / 3.0) * e_star * root * in.overlap;
+    out.elastic_normal_force = (4.0 / 3.0) * e_star * root * in.overlap;
+    out.normal_force += out.elastic_normal_force;
   }
 };
 

@@ -6,13 +6,16 @@
 
 namespace calbench::dem::contact::rolling {
 
-/// Constant directional torque (EDEM's standard rolling friction, Ai et al. 2011 "type A"):
-///   T_i = -mu_r F_n R_i omega_hat,   omega_hat = (omega_i - omega_j)/|omega_i - omega_j|
-/// [Paper 000, eq. 5; Zhou et al. 1999]. The paper writes omega_i; EDEM and this model use the
-/// unit vector of the relative angular velocity, so the torque does not scale with spin rate.
-/// F_n is the repulsive normal force (>= 0). Each body gets the torque with its own radius, as in
-/// EDEM. Known limitation: the direction flips when omega changes sign, so a body at rest
-/// chatters at round-off level instead of holding a static rolling moment (use EPSD for that).
+/// Constant directional torque with each sphere's own radius and the relative spin:
+///   T_i = -mu_r F_n r_i omega_hat_r,  T_j = +mu_r F_n r_j omega_hat_r,
+///   omega_hat_r = (omega_i - omega_j)/|omega_i - omega_j|.
+/// A mix of two conventions, and neither peer's: EDEM's standard model (edem_standard) takes the
+/// distance of the contact point from the body's centre and the body's own spin, EDEM's RVD and
+/// LIGGGHTS's cdt take r* and the relative spin. For a free sphere on a wall it equals
+/// edem_standard to O(delta/r); for a clump's small spheres its torque is several times smaller.
+/// Kept to reproduce results made with it. F_n is the repulsive normal force (>= 0). The
+/// direction flips when omega changes sign, so a body at rest chatters at round-off level instead
+/// of holding a static rolling moment (use EPSD for that).
 struct ConstantDirectionalTorqueRolling {
   static constexpr const char* name = "cdt";
   void evaluate(const ContactInput& in, ContactHistory&, ContactOutput& out) const {
