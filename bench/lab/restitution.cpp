@@ -119,7 +119,7 @@ Settings read_settings(const config::Table& config) {
   s.normal = contact.string("normal", "hertz");
   s.damping = contact.string("damping", "hertz_mindlin");
   s.tangential = contact.string("tangential", "mindlin");
-  s.rolling = contact.string("rolling", "cdt");
+  s.rolling = contact.string("rolling", "edem_standard");
   {
     dem::contact::ContactLaw probe;  // unknown model names fail here, before any simulation
     try {

@@ -297,6 +297,14 @@ LabResult run(const config::Table& config, RunContext& ctx) {
       {"intercept", 1.0 / 3.0},
       {"note", "a smooth solid cylinder rolling without slip keeps 2/3 of its energy as translation: "
                "C_f = 1/3 + 2/3 mu_r cot(theta) with E_k = m v_s^2 / 2"}};
+  // Which radius the law brakes with decides what eq. (9)'s slope gives back for a stalk of spheres.
+  r.details["rolling_law_note"] =
+      std::holds_alternative<dem::contact::rolling::EdemStandardRolling>(s.setup.law.rolling)
+          ? "EDEM's standard law brakes each contact at the distance of the contact point from the stalk's centre "
+            "of mass, which for a chain of spheres lying on the plane is sqrt(x_k^2 + r^2), larger than a sphere's "
+            "radius r: the slope with rotation is mu_r R / r (R the contacts' mean distance), not mu_r"
+          : "the law brakes each contact at a sphere's radius (or r*): the slope with rotation is mu_r for a smooth "
+            "roller";
   return r;
 }
 

@@ -12,8 +12,9 @@
 // third of its energy. With a rolling moment M = mu_r N R_roll the loss is W_fr = mu_r m g cos(theta)
 // L R_roll / R_rolling_radius, and for a body rolling on radius r with axial moment I:
 //   C_f = 1 - k (1 - mu_r' cot(theta)),   k = m r^2 / (m r^2 + I),   mu_r' = mu_r R_i / r
-// with R_i the radius EDEM's eq. (5) uses (the touching sphere's, not the stalk's): slope k mu_r',
-// intercept 1 - k. The test reports the paper's C_f and, beside it, C_f with the rotational energy
+// with R_i the arm the rolling law brakes with: the touching sphere's radius (cdt, and r* = r on a
+// plane for rvd and liggghts_cdt) or, in EDEM's standard law (edem_standard, eq. 5), the distance of
+// the contact point from the stalk's centre of mass, which is larger: slope k mu_r', intercept 1 - k. The test reports the paper's C_f and, beside it, C_f with the rotational energy
 // included (which has slope mu_r' and intercept 0 for a smooth roller), so the two departures are
 // told apart.
 #include <cstdint>

@@ -140,7 +140,7 @@ Scenario parse(const std::string& text, const std::string& source) {
       std::vector<std::string> names;
       for (const auto& m : dem::contact::models_of(axis)) names.push_back(m.name);
       const std::string fallback = axis == "normal" ? "hertz" : axis == "damping" ? "hertz_mindlin"
-                                   : axis == "tangential" ? "mindlin" : axis == "rolling" ? "cdt" : "none";
+                                   : axis == "tangential" ? "mindlin" : axis == "rolling" ? "edem_standard" : "none";
       const std::string model = c->choice(axis, names, fallback);
       std::map<std::string, double> values;
       if (auto parameters = c->optional_table(axis + "_parameters"))

@@ -59,7 +59,7 @@ TEST_CASE("A straight line through exact points is fitted exactly, with R^2 = 1 
 TEST_CASE("The coarse chain rolls as a smooth roller: eq. (9) gives k mu_r and 1 - k, with rotation mu_r and 0",
           "[physics]") {
   // mu_r = 0.1, not the paper's 0.16; full size, so k is that of the unit particle.
-  const auto s = quick_settings({"contact.rolling_friction=0.1", "particle.random_size=false"});
+  const auto s = quick_settings({"contact.rolling_friction=0.1", "particle.random_size=false", "contact.rolling=\"cdt\""});
   const auto series = roll_at(s, {20.0, 35.0, 50.0});
   const auto& unit = s.setup.unit;
   const double sphere = unit.shape.radii.front();  // every sphere of the chain has this radius
@@ -73,6 +73,31 @@ TEST_CASE("The coarse chain rolls as a smooth roller: eq. (9) gives k mu_r and 1
   CHECK(paper.slope == Approx(expected.slope).epsilon(0.03));
   CHECK(paper.intercept == Approx(expected.intercept).epsilon(0.02));
   CHECK(full.slope == Approx(0.1).epsilon(0.03));
+  CHECK(std::abs(full.intercept) < 0.01);
+}
+
+TEST_CASE("Under EDEM's standard law the coarse chain is braked at its contacts' distance from its centre",
+          "[physics]") {
+  // Each of the chain's equal spheres touches the plane below its centre, at sqrt(x_k^2 + r^2)
+  // from the chain's centre of mass (x_k its offset along the axis), and carries an equal share of
+  // the load, so eq. (9) with rotation has the slope mu_r R / r, R the mean of those distances.
+  const auto s = quick_settings({"contact.rolling_friction=0.1", "particle.random_size=false",
+                                 "contact.rolling=\"edem_standard\""});
+  const auto series = roll_at(s, {20.0, 35.0, 50.0});
+  const auto& unit = s.setup.unit;
+  const double sphere = unit.shape.radii.front();
+  double arm = 0.0;
+  for (const auto& c : unit.shape.centres) arm += std::hypot((c - unit.mass.centre).norm(), sphere);
+  arm /= static_cast<double>(unit.shape.centres.size());
+  REQUIRE(arm > 1.25 * sphere);  // 1.32 for the coarse chain: the laws differ measurably
+  const auto expected = lab::rolling::predict_smooth_roller(unit.mass.mass, unit.mass.principal_moments(0), sphere,
+                                                            0.1, arm);
+  const auto paper = lab::rolling::fit_line(series.cot, series.loss);
+  const auto full = lab::rolling::fit_line(series.cot, series.loss_with_rotation);
+  INFO("R / r = " << arm / sphere << "; eq. (9) fit " << paper.slope << " cot + " << paper.intercept
+              << "; with rotation " << full.slope << " cot + " << full.intercept);
+  CHECK(paper.slope == Approx(expected.slope).epsilon(0.03));
+  CHECK(full.slope == Approx(0.1 * arm / sphere).epsilon(0.03));
   CHECK(std::abs(full.intercept) < 0.01);
 }
 
@@ -101,11 +126,12 @@ TEST_CASE("calbench run rolling --quick reports the slope, intercept and R^2 of 
   CHECK(j["details"]["reached"] == 16);
   const auto& fit = j["details"]["fit"];
   CHECK(fit["r2"].get<double>() > 0.99);
-  // The coarse chain: k = 0.69, so slope 0.69 x 0.16 = 0.11 and intercept 0.31 (see the physics
-  // test); with the rotational energy the input comes back.
-  CHECK(fit["slope"].get<double>() == Approx(0.11).epsilon(0.05));
+  // The coarse chain under EDEM's standard law (the config's): k = 0.69 and the contacts' mean
+  // distance from the centre R = 1.32 r (both derived in the physics tests above), so the slope is
+  // 0.69 x 0.16 x 1.32 = 0.146 and the intercept 0.31; with the rotational energy 0.16 x 1.32.
+  CHECK(fit["slope"].get<double>() == Approx(0.69 * 0.16 * 1.32).epsilon(0.05));
   CHECK(fit["intercept"].get<double>() == Approx(0.31).epsilon(0.05));
-  CHECK(j["details"]["fit_with_rotation"]["slope"].get<double>() == Approx(0.16).epsilon(0.03));
+  CHECK(j["details"]["fit_with_rotation"]["slope"].get<double>() == Approx(0.16 * 1.32).epsilon(0.03));
   CHECK(j["mean"].get<double>() == Approx(fit["slope"].get<double>()).epsilon(0.01));
   CHECK(std::filesystem::exists(out.path / "rolling_trials.csv"));
 }
