@@ -1,4 +1,5 @@
 #include "bench/lab/density.hpp"
+#include "bench/lab/size_delivery.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -331,6 +332,7 @@ Pour pour(const Settings& s, std::uint64_t seed, int threads, const std::functio
     if (on_progress) on_progress(0.5 * static_cast<double>(next) / s.stalks);
   }
   out.inserted = next;
+  out.size_factors.assign(pending.begin(), pending.begin() + static_cast<long>(next));
   mean_mass /= static_cast<double>(out.inserted);
   const double scale_energy = static_cast<double>(out.inserted) * mean_mass * gravity * setup.stalk.diameter;
   const double insertion_end = sim.time();
@@ -420,7 +422,7 @@ LabResult run(const config::Table& config, RunContext& ctx) {
     std::ostringstream pours;
     pours << "pour,inserted,inside_by_centre,mass_inside_kg,bulk_density_kg_per_m3,bulk_density_by_centres_kg_per_m3,"
              "solid_fraction,fill_level_mm,kinetic_ratio,simulated_time_s,time_step_s\n";
-    std::vector<double> bulk, by_centres, fractions;
+    std::vector<double> bulk, by_centres, fractions, size_factors;
     nlohmann::json underfilled = nlohmann::json::array(), at_factory = nlohmann::json::array();
     for (int k = 0; k < s.pours; ++k) {
       const auto p = pour(s, splitmix64(splitmix64(ctx.seed ^ 0xb01c) + static_cast<std::uint64_t>(k)), ctx.threads,
@@ -435,6 +437,7 @@ LabResult run(const config::Table& config, RunContext& ctx) {
       fractions.push_back(p.solid_fraction);
       if (p.fill_level < s.container_height) underfilled.push_back(k + 1);
       if (p.column_reached_factory) at_factory.push_back(k + 1);
+      size_factors.insert(size_factors.end(), p.size_factors.begin(), p.size_factors.end());
     }
     ctx.write_artefact("density_pours.csv", pours.str());
     r.details["bulk_density"] = summarise(bulk);
@@ -445,6 +448,12 @@ LabResult run(const config::Table& config, RunContext& ctx) {
     // Pours whose insertion ended with stalks still waiting, the column standing up to the factory
     // (their `inserted` in density_pours.csv is below bulk.stalks); the container is overfilled all the same.
     r.details["bulk_pours_ended_at_factory"] = at_factory;
+    // The factory's sizes against the declared law (2.2.2), pooled over the pours.
+    const auto& law = s.setup.stalk.size_law;
+    const auto delivered = s.setup.random_size ? size_delivery(size_factors, law.min_factor, law.max_factor)
+                                             : size_delivery(size_factors, 1.0, 1.0);
+    ctx.write_artefact("size_histogram.csv", size_delivery_csv(delivered));
+    r.details["bulk_size_delivered"] = size_delivery_json(delivered, "size_histogram.csv");
     r.inputs["bulk"] = {{"level", s.bulk_level},
                         {"pours", s.pours},
                         {"stalks", s.stalks},

@@ -95,6 +95,7 @@ struct Pour {
   /// stalk could be placed for 0.5 s): the container below is overfilled, which is what the pour is
   /// for. Larger stalks fill the tube sooner (size_min_factor near 1).
   bool column_reached_factory = false;
+  std::vector<double> size_factors;      ///< [1] of the stalks inserted, in order (one factor for d and L)
 };
 Pour pour(const Settings& settings, std::uint64_t seed, int threads, const std::function<void(double)>& on_progress = {});
 

@@ -182,7 +182,7 @@ Setup read_setup(const config::Table& c) {
   const auto contact = c.table("contact");
   std::vector<std::string> rolling;
   for (const auto& m : dem::contact::models_of("rolling")) rolling.push_back(m.name);
-  s.rolling_model = contact.choice("rolling", rolling, "cdt");
+  s.rolling_model = contact.choice("rolling", rolling, "edem_standard");
   s.stalk_stalk = read_pair(contact.table("stalk_stalk"));
   s.stalk_steel = read_pair(contact.table("stalk_steel"));
   // Cohesion is not in the paper's model (Hertz-Mindlin no slip). The moisture of 22-36 % (section
@@ -245,6 +245,7 @@ Setup read_setup(const config::Table& c) {
   s.rest_ends_phases = p.boolean("rest_ends_phases", true);
   s.sample_interval = p.number_in("sample_interval", 1e-5, 10.0);
   s.skin = p.number_in("skin", 1e-5, 0.05);
+  s.size_delivery = p.choice("size_delivery", {"as_drawn", "fill_gaps"}, "as_drawn");
   if (s.total_time < s.settle_time)
     throw std::invalid_argument(p.where("total_time") + ": key 'procedure.total_time': expected at least "
                                 "procedure.settle_time (" + std::to_string(s.settle_time) + " s), got " +
@@ -311,6 +312,14 @@ SimulationOutcome load_outcome(const std::filesystem::path& folder, const std::s
   for (std::size_t i = 0; i < series.rows(); ++i) {
     const auto k = static_cast<Eigen::Index>(i);
     out.series.push_back({time[k], series.cell(i, phase), static_cast<std::size_t>(stalks[k]), energy[k], speed[k], lift[k]});
+  }
+  // The factory's sizes; runs made before they were recorded have none (their delivery is unknown).
+  const auto sizes_file = folder / ("stalk_sizes" + suffix + ".csv");
+  if (std::filesystem::exists(sizes_file)) {
+    const auto sizes = calibration::DataTable::read(sizes_file);
+    const auto d = sizes.numeric_column("diameter_factor"), l = sizes.numeric_column("length_factor");
+    out.diameter_factors.assign(d.begin(), d.end());
+    out.length_factors.assign(l.begin(), l.end());
   }
   try {
     out.stalks_inserted = repeat.at("stalks_inserted").get<std::size_t>();
@@ -440,26 +449,67 @@ SimulationOutcome simulate(const Setup& setup, std::uint64_t seed, int threads,
   const bool uniform_scale = !law_size.independent;
   std::uint64_t batch = 0;
   double next_insertion = 0.0, last_insertion = 0.0;
+  auto add_stalk = [&](const dem::particles::Placement& p, double fd, double fl) {
+    const StalkBody body = factory.make(fd, fl);
+    sim.add_clump(body.shape, body.mass, stalk, p.position, p.orientation, Vec3::Zero(), Vec3::Zero());
+    out.diameter_factors.push_back(fd);
+    out.length_factors.push_back(fl);
+  };
+  // "as_drawn": every stalk's size is drawn up front from the law; each batch tries the waiting
+  // stalks in that order and one that does not fit waits for the next batch (those after it may
+  // go first), so once all are in the pile holds exactly the drawn sample of the declared law.
+  // "fill_gaps": each batch asks for all missing stalks at fresh sizes and keeps those that fit
+  // into the nearly full region: mostly small ones.
+  std::vector<dem::particle::SizeFactors> drawn;
+  std::vector<std::size_t> waiting;  // indices into `drawn`, in drawing order
+  if (setup.size_delivery == "as_drawn") {
+    std::mt19937_64 size_rng(seed * 2862933555777941757ULL + 3037000493ULL);
+    for (int k = 0; k < setup.count; ++k) {
+      drawn.push_back(dem::particle::draw_size(law_size, size_rng));
+      waiting.push_back(static_cast<std::size_t>(k));
+    }
+  }
   auto insert_batch = [&] {
-    const std::size_t wanted = static_cast<std::size_t>(setup.count) - out.stalks_inserted;
     const auto& s = sim.spheres();
     std::vector<Vec3> existing(s.position.begin() + static_cast<long>(out.chassis_spheres), s.position.end());
     std::vector<double> radii(s.radius.begin() + static_cast<long>(out.chassis_spheres), s.radius.end());
-    const auto placements =
-        dem::particles::random_placements(region, sizes, wanted, seed * 1000003ULL + ++batch, existing, radii);
-    for (const auto& p : placements) {
-      double fd = p.scale, fl = p.scale;
-      if (!uniform_scale) {
-        const auto f = dem::particle::draw_size(law_size, rng);
-        // the bounding sphere was sized for p.scale: keep both factors within it
-        fd = std::min(f.diameter, p.scale);
-        fl = std::min(f.length, p.scale);
+    const std::size_t before = out.stalks_inserted;
+    if (setup.size_delivery == "as_drawn") {
+      ++batch;
+      std::vector<std::size_t> still_waiting;
+      for (const std::size_t k : waiting) {
+        const auto f = drawn[k];
+        // The bounding sphere of a stalk scaled by (fd, fl) lies within that of the larger factor.
+        const double bound = std::max(f.diameter, f.length);
+        const auto placed = dem::particles::random_placements(
+            region, {sizes.base_radius, bound, bound}, 1, seed * 1000003ULL + batch * 65537ULL + k, existing, radii);
+        if (placed.empty()) {
+          still_waiting.push_back(k);
+          continue;
+        }
+        add_stalk(placed.front(), f.diameter, f.length);
+        existing.push_back(placed.front().position);
+        radii.push_back(placed.front().radius);
+        ++out.stalks_inserted;
       }
-      const StalkBody body = factory.make(fd, fl);
-      sim.add_clump(body.shape, body.mass, stalk, p.position, p.orientation, Vec3::Zero(), Vec3::Zero());
+      waiting = std::move(still_waiting);
+    } else {
+      const std::size_t wanted = static_cast<std::size_t>(setup.count) - out.stalks_inserted;
+      const auto placements =
+          dem::particles::random_placements(region, sizes, wanted, seed * 1000003ULL + ++batch, existing, radii);
+      for (const auto& p : placements) {
+        double fd = p.scale, fl = p.scale;
+        if (!uniform_scale) {
+          const auto f = dem::particle::draw_size(law_size, rng);
+          // the bounding sphere was sized for p.scale: keep both factors within it
+          fd = std::min(f.diameter, p.scale);
+          fl = std::min(f.length, p.scale);
+        }
+        add_stalk(p, fd, fl);
+      }
+      out.stalks_inserted += placements.size();
     }
-    out.stalks_inserted += placements.size();
-    if (!placements.empty()) last_insertion = sim.time();
+    if (out.stalks_inserted > before) last_insertion = sim.time();
   };
 
   const dem::Box keep{Vec3(-chassis_radius, -chassis_radius, -0.05),

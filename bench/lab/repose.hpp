@@ -31,7 +31,7 @@ namespace calbench::lab::repose {
 /// Everything the test reads from its config, in SI units.
 struct Setup {
   // contact
-  std::string rolling_model = "cdt";
+  std::string rolling_model = "edem_standard";
   /// "none" (the paper's Hertz-Mindlin, no cohesion) | "jkr": the simplified JKR pull-off
   /// 3/2 pi gamma r* of dem/contact/cohesion/jkr.hpp, gamma the pairs' surface_energy (moisture).
   std::string cohesion = "none";
@@ -55,6 +55,10 @@ struct Setup {
   double insertion_interval = 0.1, insertion_depth = 0.08;
   double rest_speed = 0.005, sample_interval = 0.01, skin = 0.0015;
   bool rest_ends_phases = true;
+  /// procedure.size_delivery: "as_drawn" (sizes drawn from the law up front, inserted in that
+  /// order: the pile holds the declared law) | "fill_gaps" (each batch draws afresh and keeps what
+  /// fits: small stalks favoured).
+  std::string size_delivery = "as_drawn";
   // observation
   std::vector<std::string> views;
   /// [deg] the cameras pitched down by this angle (negative: up) instead of looking level: a tilt
@@ -100,6 +104,8 @@ struct SimulationOutcome {
   std::vector<PileSphere> spheres;   ///< final state
   std::vector<Sample> series;
   std::size_t stalks_inserted = 0, stalks_removed = 0, chassis_stalks = 0;
+  /// [1] the size factors of the stalks the factory inserted, in insertion order.
+  std::vector<double> diameter_factors, length_factors;
   std::size_t spheres_per_stalk_max = 0, pile_spheres = 0, chassis_spheres = 0;
   double chassis_coverage = 0.0;     ///< [1] fraction of the chassis disc covered by stalk footprints
   double chassis_top = 0.0;          ///< [m] mean height of the chassis stalks' tops (base of the pile)

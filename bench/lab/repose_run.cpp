@@ -13,6 +13,7 @@
 #include "bench/io/files.hpp"
 #include "bench/lab/lab_test.hpp"
 #include "bench/lab/repose.hpp"
+#include "bench/lab/size_delivery.hpp"
 #include "bench/paper/paper_data.hpp"
 #include "imaging/repose_image.hpp"
 
@@ -135,7 +136,7 @@ LabResult run(const config::Table& config, RunContext& ctx) {
   const double metres_per_px = setup.field_width / setup.width_px;
 
   nlohmann::json repeats = nlohmann::json::array();
-  std::vector<double> all_geometric, height_samples, radius_samples;
+  std::vector<double> all_geometric, height_samples, radius_samples, all_diameter_factors;
   for (int k = 0; k < setup.repeats; ++k) {
     const std::uint64_t seed = ctx.seed + 7919ULL * static_cast<std::uint64_t>(k);
     const std::string suffix = setup.repeats > 1 ? "_r" + std::to_string(k + 1) : "";
@@ -172,6 +173,24 @@ LabResult run(const config::Table& config, RunContext& ctx) {
                << ',' << (s.chassis ? 1 : 0) << '\n';
     }
     ctx.write_artefact("spheres" + suffix + ".csv", pile_csv.str());
+    // What the factory delivered against the declared size law (2.2.2), per repeat and pooled.
+    nlohmann::json delivered = nullptr;
+    if (!outcome.diameter_factors.empty()) {
+      std::ostringstream sizes_csv;
+      sizes_csv << std::setprecision(17) << "diameter_factor,length_factor\n";
+      for (std::size_t i = 0; i < outcome.diameter_factors.size(); ++i)
+        sizes_csv << outcome.diameter_factors[i] << ',' << outcome.length_factors[i] << '\n';
+      ctx.write_artefact("stalk_sizes" + suffix + ".csv", sizes_csv.str());
+      const auto& law = setup.stalk_template.size_law;
+      const auto d = size_delivery(outcome.diameter_factors, law.min_factor, law.max_factor);
+      // One repeat: its histogram is the pooled one written below.
+      if (!suffix.empty()) ctx.write_artefact("size_histogram" + suffix + ".csv", size_delivery_csv(d));
+      delivered = {{"diameter_factor", size_delivery_json(d, "size_histogram" + (suffix.empty() ? "" : suffix) + ".csv")}};
+      if (law.independent)
+        delivered["length_factor"] = size_delivery_json(size_delivery(outcome.length_factors, law.min_factor, law.max_factor));
+      all_diameter_factors.insert(all_diameter_factors.end(), outcome.diameter_factors.begin(),
+                                  outcome.diameter_factors.end());
+    }
     if (pile.empty()) throw std::runtime_error("repose: no stalk is left on the chassis (all fell off or none was made)");
 
     nlohmann::json views = nlohmann::json::array();
@@ -275,6 +294,7 @@ LabResult run(const config::Table& config, RunContext& ctx) {
          {"stalks_requested", setup.count},
          {"stalks_inserted", outcome.stalks_inserted},
          {"stalks_removed", outcome.stalks_removed},
+         {"size_delivered", delivered},
          {"stalks_in_pile", outcome.series.empty() ? 0 : outcome.series.back().stalks},
          {"pile_spheres", outcome.pile_spheres},
          {"spheres_per_stalk", outcome.spheres_per_stalk_max},
@@ -296,8 +316,19 @@ LabResult run(const config::Table& config, RunContext& ctx) {
          {"piles_from", setup.piles_from.empty() ? nlohmann::json(nullptr) : nlohmann::json(setup.piles_from)}});
   }
 
+  nlohmann::json pooled_sizes = nullptr;
+  if (!all_diameter_factors.empty()) {
+    const auto& law = setup.stalk_template.size_law;
+    const auto d = size_delivery(all_diameter_factors, law.min_factor, law.max_factor);
+    ctx.write_artefact("size_histogram.csv", size_delivery_csv(d));
+    pooled_sizes = size_delivery_json(d, "size_histogram.csv");
+    pooled_sizes["delivery"] = setup.size_delivery;
+    pooled_sizes["note"] = "diameter factors of every stalk the factory inserted, all repeats, against the declared "
+                           "uniform law (section 2.2.2); ks_distance: Kolmogorov-Smirnov sup |F_n - F|";
+  }
   result.details = {
       {"repeats", repeats},
+      {"size_delivered", pooled_sizes},
       {"geometric_angle_deg", all_geometric.empty() ? nlohmann::json(nullptr) : nlohmann::json(mean_of(all_geometric))},
       {"pile_height", summary_with_note(height_samples,
                                         "[m] apex above the base line in the images (pixels x field_width / width_px); "

@@ -14,6 +14,7 @@
 # time.txt) and two CSV files: runs.csv (one line per run) and summary.csv (mean and sd per point).
 # A run that is already done in OUT (its result.json exists) is not run again; -n runs nothing and
 # only collects the runs found in OUT (e.g. after sweeps of several seed lists into one OUT).
+# paired.csv: each point's per-seed difference from the first point (mean, sd, standard error).
 set -euo pipefail
 
 calbench=${CALBENCH:-calbench}
@@ -30,7 +31,7 @@ while getopts "x:o:j:s:p:nh" option; do
     s) seeds=$OPTARG ;;
     p) points_file=$OPTARG ;;
     n) collect_only=true ;;
-    *) sed -n '2,16p' "$0"; exit 2 ;;
+    *) sed -n '2,17p' "$0"; exit 2 ;;
   esac
 done
 shift $((OPTIND - 1))
@@ -115,3 +116,22 @@ awk -F, 'NR == 1 { next }
           printf "%s,%d,%.2f,%.2f,%.2f,%.2f,%.0f,%.0f\n", k, n[k], a[k] / n[k], sd(a[k], aa[k], n[k]),
                  g[k] / n[k], sd(g[k], gg[k], n[k]), c[k] / n[k], w[k] / n[k] } }' "$runs" >"$out/summary.csv"
 column -s, -t "$out/summary.csv"
+
+# Paired against the first point: per seed the difference of the image angle (and of the geometric
+# angle) from the first point's pile at the same seed, then their mean, sd and standard error. The
+# seeds share the insertion's random numbers, so the difference carries less scatter than two means.
+first=$(head -n 1 <<<"$points" | awk '{ print $1 }')
+awk -F, -v base="$first" 'NR == 1 { next }
+  { gsub(/"/, "", $1); a[$1 "," $2] = $3; g[$1 "," $2] = $6; if (!($1 in seen)) { seen[$1] = 1; order[++m] = $1 }
+    seeds[$2] = 1 }
+  function sd(s, ss, n) { return n > 1 ? sqrt((ss - s * s / n) / (n - 1)) : 0 }
+  END { print "label,base,n,difference_mean_deg,difference_sd_deg,difference_se_deg,geometric_difference_mean_deg"
+        for (i = 1; i <= m; i++) { k = order[i]; if (k == base) continue
+          n = 0; s = 0; ss = 0; gs = 0
+          for (seed in seeds) if ((k "," seed) in a && (base "," seed) in a) {
+            d = a[k "," seed] - a[base "," seed]; n++; s += d; ss += d * d; gs += g[k "," seed] - g[base "," seed] }
+          if (n == 0) continue
+          printf "%s,%s,%d,%.2f,%.2f,%.2f,%.2f\n", k, base, n, s / n, sd(s, ss, n), sd(s, ss, n) / sqrt(n), gs / n } }' \
+  "$runs" >"$out/paired.csv"
+echo
+column -s, -t "$out/paired.csv"

@@ -56,7 +56,7 @@ Measured measure_cone(const repose::Setup& setup, const std::vector<Sphere>& sph
 
 // A repose run cheap enough for the default suite (a few seconds): the --quick pile with fewer
 // stalks on a smaller paved chassis. Every stage runs (fill, settle, lift, rest, views, fits).
-const std::vector<std::string> cheap{"particles.count=120", "apparatus.chassis_diameter=0.22",
+const std::vector<std::string> cheap{"particles.count=150", "apparatus.chassis_diameter=0.22",
                                      "apparatus.chassis_attempts=4000", "views.field_width=0.2",
                                      "views.width_px=800", "views.height_px=300"};
 
@@ -191,13 +191,13 @@ TEST_CASE("The repose gap keys at their defaults leave a pile's result.json as i
   for (const auto& view : rep["views"]) {
     CHECK(view["pile_height_m"].get<double>() ==
           Approx(view["pile_height_px"].get<double>() * 0.2 / 800).epsilon(1e-12));
-    // A pile of 120 stalks: a few stalk diameters high, wider than the cylinder.
+    // A pile of 150 stalks: a few stalk diameters high, wider than the cylinder.
     CHECK(view["pile_height_m"].get<double>() > 0.015);
     CHECK(view["pile_height_m"].get<double>() < 0.1);
     CHECK(view["base_radius_m"].get<double>() > 0.05);
     CHECK(view["base_radius_m"].get<double>() < 0.11);
     // The cone the two fitted lines describe has its apex at R tan(angle); the pile's rounded or
-    // flat top lies below it (measured on this pile: H / R 0.42-0.44 against tan(angle) 0.57-0.77).
+    // flat top lies below it (measured on this pile, seed 3: H / R 0.52-0.59 against tan(angle) 0.76-1.05).
     const double cone_apex = view["base_radius_m"].get<double>() * std::tan(view["angle_deg"].get<double>() * M_PI / 180.0);
     CHECK(view["pile_height_m"].get<double>() < 1.05 * cone_apex);
     CHECK(view["pile_height_m"].get<double>() > 0.4 * cone_apex);
@@ -235,4 +235,28 @@ TEST_CASE("A repose run of several piles plots the first pile's speed series fro
     REQUIRE(std::filesystem::exists(folder.path / "two" / f));
     CHECK(std::filesystem::file_size(folder.path / "two" / f) > 1000);
   }
+}
+
+TEST_CASE("The repose factory's stalks are a sample of the declared size law, reported with its KS distance",
+          "[statistics]") {
+  calbench::test::TemporaryFolder folder;
+  const json r = run_cheap({}, "sizes", folder);
+  const auto& rep = r["details"]["repeats"][0];
+  const auto& d = rep["size_delivered"]["diameter_factor"];
+  REQUIRE(rep["stalks_inserted"].get<int>() == 150);
+  CHECK(d["n"].get<int>() == 150);
+  CHECK(d["declared_low"].get<double>() == 0.5);
+  CHECK(d["declared_high"].get<double>() == 1.0);
+  // Uniform on [0.5, 1]: mean 0.75, sd 0.5 / sqrt(12); 4 standard errors of the mean of 150.
+  CHECK(std::abs(d["mean"].get<double>() - 0.75) < 4.0 * 0.5 / std::sqrt(12.0 * 150.0));
+  // The whole distribution: a KS test at the 0.1 % level (a sample of the law fails it 1 time in 1000).
+  CHECK(d["ks_p_value"].get<double>() > 1e-3);
+  CHECK(r["details"]["size_delivered"]["delivery"] == "as_drawn");
+  std::ifstream histogram(folder.path / "sizes" / "size_histogram.csv");
+  std::string header;
+  std::getline(histogram, header);
+  CHECK(header == "bin_low,bin_high,count,expected");
+  // The recorded sizes come back when the pile is measured again.
+  const json again = run_cheap({"measurement.piles_from=\"" + (folder.path / "sizes").string() + "\""}, "again", folder);
+  CHECK(again["details"]["repeats"][0]["size_delivered"] == rep["size_delivered"]);
 }
