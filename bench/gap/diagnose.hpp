@@ -1,6 +1,6 @@
 #pragma once
 // Which unmodelled effect explains the sim-to-real gap, and how far adding it closes the gap
-// (issue 8, the second half of the diagnosis; the first, *where*, is bench/gap/where.hpp).
+// (the second half of the diagnosis; the first, *where*, is bench/gap/where.hpp).
 //
 // 1. Baseline: the measured lab tests run at the baseline (or a campaign's calibrated point), and
 //    the *where* comparison. The observables that count are those whose measurement has an sd (as
@@ -11,28 +11,20 @@
 // 2. Signatures (bench/gap/signature.hpp): each candidate effect's tests run at a few values of its
 //    parameter with `seed`, their changes taken from a neutral run at that same seed (common random
 //    numbers: an effect that only re-measures, like image_threshold, then changes nothing but the
-//    measurement). That neutral twin is not the baseline: with one run as both, the residuals
-//    (measured - baseline) and every signature (probe - baseline) carried the baseline's own scatter
-//    with one sign, and the effect whose probes scatter most "explained" it. Measured in the full
-//    validation suite (sixth session): a control falsely named fill_height (score 21.2) by moving the
-//    +X and +Y views' angles in opposite directions, which no fill height can do.
+//    measurement). That neutral twin is not the baseline: if one run were both, the residuals
+//    (measured - baseline) and every signature (probe - baseline) would carry the baseline's own
+//    scatter with one sign, and the effect whose probes scatter most would "explain" it.
 // 3. Re-calibration with the effect's parameter free: the predicted simulated value of each
 //    observable at theta is the baseline's plus the signature's change from its neutral value,
 //      s_i(theta) = s_i + [g_i(theta) - g_i(neutral)],   g_i piecewise linear (signature.hpp),
-//    with se_sim,i (and its dof) the baseline's: the effect moves the means only. chi2(theta) =
-//    sum z_i(theta)^2 is minimised over the range by a scan of 401 points in the probe coordinate (t or log t) followed by GSL's Brent
-//    minimiser on the scan's best cell. A scan first because a piecewise-linear chi2 of several
-//    observables can have several minima, which a bracketing minimiser alone would miss; Brent then
-//    finds the kink or the smooth minimum inside the cell. A discrete parameter (a choice, or
-//    shape_level's whole steps): chi2 at each probe, the smallest wins.
-//    The se once moved with the probes' too, se_sim,i + [se_g,i(theta) - se_g,i(neutral)], for an
-//    effect that changes the spread of the piles. But a probe's se from 3-5 repeats is itself off by
-//    a third or more, and the fit then chose the probe with the widest error bars: on the paper's
-//    repose at default fidelity (seventh session) fit_band = -0.1 "explained" part of the gap
-//    (chi2 15.4 -> 11.4 predicted) while moving the mean angle away from the measurement (34.7 ->
-//    35.2 deg against 26.45), its probe's se being 1.01 deg against the neutral's 0.62. A confirming
-//    run measures the spread at theta* with its own piles, so a real change of spread still counts
-//    there.
+//    with se_sim,i (and its dof) the baseline's: the effect moves the means only (a probe's se from
+//    3-5 repeats is itself off by a third or more, and a fit allowed to move the se would favour the
+//    probe with the widest error bars; a real change of spread shows in the confirming run).
+//    chi2(theta) = sum z_i(theta)^2 is minimised over the range by a scan of 401 points in the probe
+//    coordinate (t or log t) followed by GSL's Brent minimiser on the scan's best cell: a
+//    piecewise-linear chi2 of several observables can have several minima, which a bracketing
+//    minimiser alone would miss; Brent then finds the kink or the smooth minimum inside the cell. A
+//    discrete parameter (a choice, or shape_level's whole steps): chi2 at each probe, the smallest wins.
 // 4. Confirming run: for the `confirm` best effects (by the predicted score), the tests run again at
 //    theta* with a different seed (confirm_seed); its chi2 is gap_after, the interpolated one is kept
 //    as gap_after_predicted. Unconfirmed effects report the predicted one as gap_after. The
@@ -40,11 +32,9 @@
 //    (RUNS/confirm/neutral/TEST, shared by every confirmed effect; an observation effect's repose
 //    run re-measures its piles), and
 //      score_confirmed = chi2(neutral twin at confirm_seed) - chi2(theta* at confirm_seed) - 2.
-//    Scoring the confirming run against the baseline instead compared two independent samples: when
-//    the baseline's piles had drawn a high chi2 by chance (which is when the where-part sees a gap),
-//    almost any new sample scored lower. Measured in the full suite (seventh session): a
-//    restitution-only effect (camera_axis_offset -50) whose synthetic repose drew |z| 3.3 by chance
-//    was answered camera_tilt, predicted 25.5 -> 23.5 (no gain), "confirmed" 25.5 -> 11.7 (score 11.8).
+//    (Against the baseline the confirming run would be compared with an independent sample: when the
+//    baseline's piles drew a high chi2 by chance, which is when the where-part sees a gap, almost
+//    any new sample would score lower.)
 // 5. Score: the drop in Akaike's information criterion for one extra parameter (Akaike 1974, "A new
 //    look at the statistical model identification"; with Gaussian z, -2 log L = chi2 + const):
 //      score = Delta AIC = chi2_before - chi2_after - 2 k,   k = 1 (also for a choice: one parameter).
@@ -82,6 +72,8 @@
 //
 // Runs go under DiagnoseOptions::runs: baseline/TEST, signature/EFFECT/VALUE/TEST,
 // confirm/EFFECT/VALUE/TEST, each reused when its result.json was made with the same inputs.
+// How well the method does blind, on synthetic data with a withheld effect: bench/gap/validation.hpp
+// and docs/validation.md.
 #include <cstdint>
 #include <filesystem>
 #include <functional>
