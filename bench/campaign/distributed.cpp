@@ -42,7 +42,7 @@ void add_verification_runs(CampaignFolder& folder, const std::string& analysis_j
 CalibrationReport calibrate(CampaignFolder& folder, const RunnerOptions& options, const PendingRunner& run) {
   const double start = now_seconds();
   CalibrationReport report;
-  // Only the design runs first: verification rows of an earlier session wait for the analysis,
+  // Only the design runs first: verification rows of an earlier invocation wait for the analysis,
   // which decides whether they still belong to this campaign's optimum.
   const bool has_verification_rows = folder.db.counts("verification").total() > 0;
   if (!has_verification_rows) {

@@ -1,4 +1,4 @@
-// `calbench dem bench`: the DEM speed benchmark case of issue 3 (bench/dem_bench/), printing
+// `calbench dem bench`: the DEM speed benchmark case (bench/dem_bench/), printing
 // particle-steps per second of its two timed phases from one run.
 #include <cstdio>
 #include <iostream>

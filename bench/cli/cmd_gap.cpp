@@ -1,4 +1,4 @@
-// `calbench gap ...`: the sim-to-real gap diagnosis (issue 8): the effects catalogue, the
+// `calbench gap ...`: the sim-to-real gap diagnosis: the effects catalogue, the
 // observables, synthetic measurements with a withheld effect, and the diagnosis: where a
 // measurement set departs from the simulations, which effect explains it and how far.
 #include <unistd.h>

@@ -1,5 +1,5 @@
 // `calbench gap validate`: the blind check of the gap diagnosis on synthetic data with a withheld
-// effect (issue 8; the rules are in bench/gap/validation.hpp). Cases can run in child processes of
+// effect (the rules are in bench/gap/validation.hpp). Cases can run in child processes of
 // this program (`--jobs`): each child runs one case (`--case ID`, hidden) into the same folder, and
 // the parent reads the outcome it left. The runs every case shares (the baselines, the signatures'
 // neutral twins, then each candidate's signature) are made first by children of their own

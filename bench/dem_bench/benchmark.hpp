@@ -1,5 +1,5 @@
 #pragma once
-// The DEM speed benchmark of issue 3, run side by side with LIGGGHTS (bench/dem_bench/liggghts/):
+// The DEM speed benchmark, run side by side with LIGGGHTS (bench/dem_bench/liggghts/):
 // N monodisperse spheres (r = 2.5 mm, rho = 326 kg/m^3, E = 1e7 Pa, nu = 0.35, e = 0.45,
 // mu_s = 0.47, mu_r = 0.16 CDT) inserted at random in a 100 mm cylinder and settling under
 // gravity at 20% of the Rayleigh time. Two timed phases: `steps` steps of raining-in and settling

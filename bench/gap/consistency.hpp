@@ -1,5 +1,5 @@
 #pragma once
-// The third part of *where* (issue 8): are the parameters the calibrated model uses consistent with
+// The third part of *where*: are the parameters the calibrated model uses consistent with
 // the ones measured independently? For each physical parameter of the repose model (the test the
 // paper calibrates; Liu et al., cotton stalk DEM calibration, open access, Tables 1-2 and section
 // 3.2) its role and value, read from the repose baseline's result.json (`inputs`):

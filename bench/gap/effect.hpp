@@ -1,5 +1,5 @@
 #pragma once
-// The catalogue of effects the baseline model leaves out (issue 8): each acts at one stage
+// The catalogue of effects the baseline model leaves out: each acts at one stage
 // (contact | particle | procedure | observation) and is applied as config overrides (`--set`
 // values) of the lab tests it touches, so neither the DEM core nor the lab tests know about it.
 // Every effect has a neutral value that reproduces the baseline exactly: its overrides then set

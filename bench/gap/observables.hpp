@@ -6,7 +6,7 @@
 // is listed as missing rather than silently dropped.
 //
 // The tests and their procedures are the paper's (Liu et al., cotton stalk DEM calibration, open
-// access, sections 2.3-2.4); the richer observables beyond each headline are ours (issue 8).
+// access, sections 2.3-2.4); the richer observables beyond each headline are calbench's.
 #include <optional>
 #include <string>
 #include <vector>

@@ -1,5 +1,5 @@
 #pragma once
-// Signatures of the unmodelled effects (issue 8, "which"): how each observable of the lab tests an
+// Signatures of the unmodelled effects (the "which" of the diagnosis): how each observable of the lab tests an
 // effect touches moves with the effect's parameter, from a few simulations around the baseline with
 // the baseline's seed (common random numbers, so the differences between probes are the effect's,
 // not the replicate noise's).

@@ -1,5 +1,5 @@
 #pragma once
-// Synthetic "real" measurements with a withheld effect (issue 8): the virtual lab tests run with the
+// Synthetic "real" measurements with a withheld effect: the virtual lab tests run with the
 // effects switched on (bench/gap/effect.hpp), their observables (bench/gap/observables.hpp) get
 // measurement noise, and the result is a measurement file that does not name the effects, so a
 // diagnosis can be checked blind.

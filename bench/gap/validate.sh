@@ -1,5 +1,5 @@
 #!/bin/sh
-# The full blind validation of the gap diagnosis (issue 8; rules in bench/gap/validation.hpp): every
+# The full blind validation of the gap diagnosis (rules in bench/gap/validation.hpp): every
 # effect of the catalogue at both strengths (each choice of a choice), on every lab test an effect
 # touches (density, incline, repose, restitution, rolling) at --quick, against the whole catalogue
 # as candidates, with three controls. Resumable: run it again with the same folder to finish or

@@ -1,5 +1,5 @@
 #pragma once
-// The blind check of the sim-to-real gap diagnosis (issue 8, "checked on withheld-effect data"):
+// The blind check of the sim-to-real gap diagnosis, on data with a withheld effect:
 // synthetic "real" data are made with one effect of the catalogue switched on (bench/gap/synth.hpp),
 // the diagnosis (bench/gap/diagnose.hpp) is given only the measurement file, and its answer is
 // scored against the effect that was withheld.

@@ -1,5 +1,5 @@
 #pragma once
-// Where the sim-to-real gap lies (issue 8, first part of the diagnosis): per observable the
+// Where the sim-to-real gap lies (the first part of the diagnosis): per observable the
 // standardised residual of the measurement against its simulated twin, and per test an
 // implausibility in the sense of history matching.
 //

@@ -3,7 +3,7 @@
 // paper (Liu et al., cotton stalk DEM calibration, open access), which follows ASTM D854-10: the
 // balance gives the mass m of a particle, the liquid it displaces its volume V, rho = m / V, over
 // many random particles (size 0.5-1x, section 2.2.2). Beside it, the bulk density of stalks poured
-// into a container (not in the paper; the issue asks for it): the mass inside the container over
+// into a container (not in the paper; a second density a DEM calibration needs): the mass inside the container over
 // its volume, after the pour has settled.
 //
 // The displaced volume is measured apart from the mass calculation (which integrates the union

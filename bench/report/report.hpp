@@ -5,7 +5,7 @@
 // the equations (eq. (10)), the normal plot of residuals (Figure 8), the single-factor curves
 // (Figure 9), the interaction contours (Figure 10), the image-processing stages of one pile
 // (Figure 6) with rendered piles, the optimum (eq. (11)) and the verification runs (section 3.2);
-// then beyond the paper, the sim-to-real gap (issue 8): where the measurements depart from the
+// then beyond the paper, the sim-to-real gap: where the measurements depart from the
 // simulations (standardised residuals, per-test implausibility, a plot of z) and, when the
 // diagnosis file has them, the candidate effects ranked and the verdict ("no significant gap"
 // included), read from CAMPAIGN_DIR/gap/diagnosis.json, the JSON of `calbench gap diagnose

@@ -167,7 +167,7 @@ json run_verification_stage(const PipelineOptions& o) {
     if (existing.empty()) {
       folder.db.insert_runs(cp::verification_rows(c, best.coded));
     } else {
-      // As `campaign verify`: runs from an earlier session are reused only at the same optimum.
+      // As `campaign verify`: runs from an earlier invocation are reused only at the same optimum.
       for (std::size_t i = 0; i < c.factors.size(); ++i)
         if (std::abs(existing.front().coded[i] - best.coded(static_cast<Eigen::Index>(i))) > 1e-9)
           throw std::invalid_argument(folder.dir.string() + ": the verification runs in the database are at another "

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Campaign throughput of `calbench calibrate` (issue 9): runs per hour of one small campaign run
+# Campaign throughput of `calbench calibrate`: runs per hour of one small campaign run
 #   serial   one process, one run at a time (`calibrate --jobs 1`)
 #   mpi 1w   `mpirun -np 2`: rank 0 and one worker rank (the MPI layer's own cost against serial)
 #   mpi 2w   `mpirun -np 3`: rank 0 and two worker ranks

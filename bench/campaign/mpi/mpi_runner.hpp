@@ -1,5 +1,5 @@
 #pragma once
-// Campaign runs over MPI ranks: `mpirun -np N calbench calibrate CAMPAIGN` (issue 9). Rank 0 is the
+// Campaign runs over MPI ranks: `mpirun -np N calbench calibrate CAMPAIGN`. Rank 0 is the
 // master: it alone opens the campaign folder's lock and SQLite database, and it runs no simulation.
 // Ranks 1..N-1 are workers: each asks for a run, gets one (dynamic load balancing: runs differ in
 // cost, so a fixed split would leave ranks idle), starts it as the same child process the serial

@@ -1,5 +1,5 @@
 #!/bin/bash
-# A calibration campaign on a Slurm cluster: `calbench calibrate` on MPI ranks (issue 9). Rank 0 keeps
+# A calibration campaign on a Slurm cluster: `calbench calibrate` on MPI ranks. Rank 0 keeps
 # the campaign folder, its lock and its SQLite database and runs no simulation; each other rank runs
 # one lab-test run at a time with the campaign file's `threads` OpenMP threads, so a job of T tasks
 # runs T - 1 simulations at once. Runs differ in cost, so they are handed out one by one as ranks

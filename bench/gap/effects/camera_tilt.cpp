@@ -5,10 +5,9 @@
 // and of the paved chassis (0.34 m across) lifted by sin(alpha): the far half of the chassis rises
 // into the base strip, the toe sinks behind it, and the fitted angle, height and base move.
 // Range: +-3 deg, a tripod levelled by eye (a spirit level gets within 1 deg); at 3 deg the
-// chassis' far edge is lifted 0.17 m x sin(3 deg) = 9 mm in the picture. The range was +-10 deg
-// until the validation suite showed that from about 5 deg on the raised pavement joins the pile's
-// silhouette out to the frame's edge on some seeds, so the picture cannot be measured at all
-// (bench/gap/validate.sh, sixth session): that is a photograph to retake, not a gap to diagnose.
+// chassis' far edge is lifted 0.17 m x sin(3 deg) = 9 mm in the picture. From about 5 deg
+// on, the raised pavement joins the pile's silhouette out to the frame's edge on some seeds, so the
+// picture cannot be measured at all: that is a photograph to retake, not a gap to diagnose.
 // Neutral: 0 deg, the level camera of the baseline.
 #include "bench/gap/effect.hpp"
 

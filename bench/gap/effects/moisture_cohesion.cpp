@@ -12,8 +12,8 @@
 // the other two), at 0.05 none does. The pull-off acts at every sphere of the clump touching the
 // plate, several per stalk, so it reaches the weight long before the one-contact estimate
 // 1.5 pi gamma r* (r* ~ 5 mm: 0.024 mN per 0.001 J/m^2 against a weight of ~5 mN) says. Hence
-// [0, 0.015]: up to the edge of what the plate tests can still measure. An earlier range up to
-// 0.5 put both signature probes where no stalk slid, so the effect had no signature at all.
+// [0, 0.015]: up to the edge of what the plate tests can still measure. A range reaching 0.5
+// would put both signature probes where no stalk slides, and the effect would have no signature.
 // Neutral: gamma = 0 with the JKR model switched on (a zero pull-off).
 #include "bench/gap/effect.hpp"
 
