@@ -3,8 +3,8 @@
 # effect of the catalogue at both strengths (each choice of a choice), on every lab test an effect
 # touches (density, incline, repose, restitution, rolling) at --quick, against the whole catalogue
 # as candidates, with three controls. Resumable: run it again with the same folder to finish or
-# extend it. The figures it prints (top-1, top-2, confusion, false alarms, gap removed) are the
-# README's.
+# extend it. The figures it prints (top-1, top-2, confusion, false alarms, gap removed) are those of
+# docs/validation.md.
 #
 #   bench/gap/validate.sh [OUT] [more `calbench gap validate` options]
 #
