@@ -9,16 +9,16 @@
 //   (a) v is a mean over n >= 2 simulated repeats with sd s: the file holds mean v, sd s, n. Each
 //       simulated repeat stands for one physical repeat, so the mean already carries the sampling
 //       noise of n repeats and its standard error s / sqrt(n) (n - 1 degrees of freedom) is the
-//       truth about it. Adding drawn noise on top while claiming sd / sqrt(20), as an earlier
-//       version did, made no-effect controls read rms z 2 (restitution -3.9 at 3 drops).
+//       truth about it. Drawn noise added on top while claiming sd / sqrt(20) would make no-effect
+//       controls read rms z 2 (restitution -3.9 at 3 drops).
 //   (b) v is a fitted quantity with a standard error (the rolling slope of eq. 9): mean v,
 //       standard_error and dof of the fit.
 //   (c) v has no spread (one repeat: a single bulk-density pour, R^2 of a fit): by default the file
 //       holds the mean v without an sd, so the diagnosis reports it and does not count it (where.hpp):
-//       the run gives no measure of its own seed-to-seed noise, and a claimed one is a guess. An
-//       earlier default claimed 3 % over n = 20 (0.67 %), while one bulk pour moves 5-10 % from seed
-//       to seed (143-166 kg/m^3 around 157 in the validation suite): most cases then showed a
-//       "density gap" that no effect made. With relative_sd > 0 (`--relative-sd`): mean
+//       the run gives no measure of its own seed-to-seed noise, and a claimed one is a guess. A
+//       default of 3 % over n = 20 (0.67 %) would be far too tight: one bulk pour moves 5-10 % from
+//       seed to seed (143-166 kg/m^3 around 157 in the validation suite), and most cases would show
+//       a "density gap" that no effect made. With relative_sd > 0 (`--relative-sd`): mean
 //       v + N(0, sigma^2 / n), sigma = relative_sd |v|, n = `repeats`, written as sd sigma and n.
 // The noise stream of (c) is seeded from the seed and independent of the simulations' streams.
 #include <cstdint>
