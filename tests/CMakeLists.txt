@@ -2,8 +2,18 @@
 # carries one of the label tags below; each becomes a ctest label, so `ctest -L physics` or
 # `ctest -LE slow` select by kind; select a folder by name, `ctest -R '^dem/'` (catch_discover_tests
 # cannot pass a list of labels). The default suite (the test presets) leaves out `slow`.
+#   physics     a result compared with a closed form or an independent reference: an analytic
+#               solution, a CVODE integration, a published value, another code's answer
+#   statistics  a statistical method against its definition, a textbook example or a certified value
+#   unit        code doing what it says: identities (neutral values, restarts, thread counts,
+#               caches), parsing, errors, bookkeeping
+#   cli         the calbench program run as a user runs it
+#   regression  a number this code produced earlier, pinned so that it cannot drift unnoticed; the
+#               pins kept in files (tests/support/golden.hpp) are rewritten by a run with
+#               CALBENCH_REGENERATE=1, the ones written in a test say there where they came from
+#   slow        long physics runs, outside the default suite
 include(Catch)
-set(CALBENCH_TEST_LABELS unit statistics physics cli slow)
+set(CALBENCH_TEST_LABELS unit statistics physics cli regression slow)
 
 add_library(calbench_catch_main OBJECT main.cpp)
 target_link_libraries(calbench_catch_main PUBLIC Catch2::Catch2)

@@ -195,31 +195,31 @@ TEST_CASE("Every effect on a test other than repose has a neutral-run case below
   CHECK(sorted == expected);
 }
 
-TEST_CASE("Moisture cohesion at zero surface energy reproduces the rolling test exactly", "[physics]") {
+TEST_CASE("Moisture cohesion at zero surface energy reproduces the rolling test exactly", "[unit]") {
   check_neutral(gap::find_effect("moisture_cohesion"));
 }
-TEST_CASE("The CDT rolling model set explicitly reproduces the restitution test exactly", "[physics]") {
+TEST_CASE("The CDT rolling model set explicitly reproduces the restitution test exactly", "[unit]") {
   check_neutral(gap::find_effect("rolling_model"));
 }
-TEST_CASE("Shape level shift 0 reproduces the restitution test exactly", "[physics]") {
+TEST_CASE("Shape level shift 0 reproduces the restitution test exactly", "[unit]") {
   check_neutral(gap::find_effect("shape_level"));
 }
-TEST_CASE("Size factor from 0.5 set explicitly reproduces the rolling test exactly", "[physics]") {
+TEST_CASE("Size factor from 0.5 set explicitly reproduces the rolling test exactly", "[unit]") {
   check_neutral(gap::find_effect("size_distribution"));
 }
-TEST_CASE("Tilt rate factor 1 reproduces the incline test exactly", "[physics]") {
+TEST_CASE("Tilt rate factor 1 reproduces the incline test exactly", "[unit]") {
   check_neutral(gap::find_effect("tilt_rate"));
 }
-TEST_CASE("Drop height factor 1 reproduces the restitution test exactly", "[physics]") {
+TEST_CASE("Drop height factor 1 reproduces the restitution test exactly", "[unit]") {
   check_neutral(gap::find_effect("drop_height"));
 }
-TEST_CASE("Camera axis offset 0 reproduces the restitution test exactly", "[physics]") {
+TEST_CASE("Camera axis offset 0 reproduces the restitution test exactly", "[unit]") {
   check_neutral(gap::find_effect("camera_axis_offset"));
 }
-TEST_CASE("Otsu's threshold set explicitly reproduces the restitution test exactly", "[physics]") {
+TEST_CASE("Otsu's threshold set explicitly reproduces the restitution test exactly", "[unit]") {
   check_neutral(gap::find_effect("image_threshold"));
 }
-TEST_CASE("Aspect ratio factor 1 reproduces the restitution test exactly", "[physics]") {
+TEST_CASE("Aspect ratio factor 1 reproduces the restitution test exactly", "[unit]") {
   check_neutral(gap::find_effect("aspect_ratio"));
 }
 
@@ -246,7 +246,7 @@ const std::map<std::string, std::string> strong_on_repose{
 }  // namespace
 
 TEST_CASE("Every effect on the repose test is neutral together on a cheap pile, and each one alone moves it",
-          "[physics]") {
+          "[unit]") {
   const json base = run_cheap_repose({}, "cheap-baseline");
   std::vector<std::pair<const gap::Effect*, gap::EffectValue>> neutral;
   std::vector<std::string> names;
@@ -288,7 +288,7 @@ TEST_CASE("Every effect on the repose test alone at its neutral value reproduces
 
 TEST_CASE("Re-measuring a repose run's piles gives what simulating them again gives, and refuses another "
           "simulation's piles",
-          "[physics]") {
+          "[unit]") {
   static test::TemporaryFolder folder;
   auto cheap = [](std::vector<std::string> sets) {
     sets.insert(sets.begin(), cheap_repose.begin(), cheap_repose.end());
@@ -344,7 +344,7 @@ TEST_CASE("Re-measuring a repose run's piles gives what simulating them again gi
 }
 
 TEST_CASE("An observation effect's repose probes re-measure the neutral probe's piles; other effects simulate",
-          "[physics]") {
+          "[unit]") {
   static test::TemporaryFolder folder;
   gap::SignatureRunOptions o;
   o.runs = folder.path;

@@ -270,7 +270,7 @@ TEST_CASE("The plan keeps to the measured tests, and names a hidden effect that 
   CHECK_THROWS_AS(plan_validation(plan), std::invalid_argument);
 }
 
-TEST_CASE("Shared runs made apart are the ones a diagnosis makes: afterwards it simulates nothing", "[physics]") {
+TEST_CASE("Shared runs made apart are the ones a diagnosis makes: afterwards it simulates nothing", "[unit]") {
   calbench::test::TemporaryFolder folder;
   gap::DiagnoseOptions o;
   o.runs = folder.path / "runs";

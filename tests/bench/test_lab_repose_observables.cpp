@@ -178,7 +178,7 @@ TEST_CASE("The repose test's gap keys are read and checked, errors naming the ke
 }
 
 TEST_CASE("The repose gap keys at their defaults leave a pile's result.json as it was, and every observable is read",
-          "[physics]") {
+          "[unit]") {
   calbench::test::TemporaryFolder folder;
   const json base = run_cheap({}, "base", folder);
   const json explicit_defaults =
@@ -226,7 +226,7 @@ TEST_CASE("The repose gap keys at their defaults leave a pile's result.json as i
   }
 }
 
-TEST_CASE("A repose run of several piles plots the first pile's speed series from its own CSV", "[physics]") {
+TEST_CASE("A repose run of several piles plots the first pile's speed series from its own CSV", "[unit]") {
   calbench::test::TemporaryFolder folder;
   const json r = run_cheap({"repeats=2"}, "two", folder);
   REQUIRE(r["details"]["repeats"].size() == 2);

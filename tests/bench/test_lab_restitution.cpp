@@ -89,7 +89,7 @@ TEST_CASE("A stalk dropped flat on N spheres rebounds like one sphere damped sqr
   CHECK(flat.camera_ratio == Approx(flat.true_ratio).margin(0.006));
 }
 
-TEST_CASE("Randomly oriented stalks give back less than the contact restitution as velocity ratio", "[physics]") {
+TEST_CASE("Randomly oriented stalks give back less than the contact restitution as velocity ratio", "[regression]") {
   auto s = defaults();
   s.level = "coarse";
   std::vector<double> ratio, energy, e7, camera_ratio;

@@ -93,7 +93,7 @@ TEST_CASE("A bonded bar held at 97 percent of its breaking stretch holds", "[phy
   CHECK(bar.largest_stress() == Approx(0.97 * strength).epsilon(0.01));
 }
 
-TEST_CASE("The two pieces of a broken bond meet through the contact law", "[physics]") {
+TEST_CASE("The two pieces of a broken bond meet through the contact law", "[unit]") {
   Bar bar;
   bar.sim.spheres().velocity[bonds] = Vec3(0.05, 0, 0);  // fast: breaks within a few thousand steps
   std::size_t steps = 0;

@@ -53,7 +53,7 @@ material::PairParameters pair() {
 }  // namespace
 
 TEST_CASE("Free spheres settling with spatial sorting and no bonds give the pre-bond result bit for bit",
-          "[physics]") {
+          "[regression]") {
   Simulation sim(test::table(pair()), test::law("hertz", "hertz_mindlin", "mindlin", "cdt"));
   sim.add_wall(test::floor_plane());
   particles::InsertionRegion region;
@@ -73,7 +73,7 @@ TEST_CASE("Free spheres settling with spatial sorting and no bonds give the pre-
   CHECK(hex(fingerprint(sim)) == "0x125c89681decedf5");
 }
 
-TEST_CASE("Stalk clumps dropped on a plate with no bonds give the pre-bond result bit for bit", "[physics]") {
+TEST_CASE("Stalk clumps dropped on a plate with no bonds give the pre-bond result bit for bit", "[regression]") {
   const auto t = test::cotton_stalk();
   const auto p = particle::build_stalk(t, t.level("medium"));
   Simulation sim(test::table(pair()), test::law("hertz", "hertz_mindlin", "mindlin", "epsd"));

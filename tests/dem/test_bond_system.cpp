@@ -69,7 +69,7 @@ Vec3 centre_of_mass(const Simulation& sim) {
 
 }  // namespace
 
-TEST_CASE("A bonded stalk has the clump's mass, one body of bonds, and every touching pair bonded", "[physics]") {
+TEST_CASE("A bonded stalk has the clump's mass, one body of bonds, and every touching pair bonded", "[unit]") {
   const auto t = test::cotton_stalk();
   for (const char* level : {"paper", "coarse"}) {
     const auto p = particle::build_stalk(t, t.level(level));
@@ -109,7 +109,7 @@ TEST_CASE("A bonded stalk laid on a plate rests under gravity without breaking o
 }
 
 TEST_CASE("A bonded run restarted from a checkpoint continues bit for bit through breakage and sorting",
-          "[physics]") {
+          "[unit]") {
   // A medium stalk of weak bonds hits the plate at 3 m/s 0.1 ms after the checkpoint.
   auto make = [] {
     Simulation sim = stalk_on_floor("medium", stalk_bond(6e4), 0.6e-3, 3.0);
@@ -131,7 +131,7 @@ TEST_CASE("A bonded run restarted from a checkpoint continues bit for bit throug
   CHECK(first.save_state() == second.save_state());
 }
 
-TEST_CASE("Spatial sorting renumbers the bonds with their spheres and changes nothing else", "[physics]") {
+TEST_CASE("Spatial sorting renumbers the bonds with their spheres and changes nothing else", "[unit]") {
   auto run = [](bool sorting) {
     Simulation sim = stalk_on_floor("medium", stalk_bond(), 0.2e-3, 0.5);
     sim.set_spatial_sorting(sorting);
@@ -164,7 +164,7 @@ TEST_CASE("Spatial sorting renumbers the bonds with their spheres and changes no
   CHECK(worst_force < 1e-6 * largest_force);
 }
 
-TEST_CASE("Removing spheres removes their bonds and renumbers the others", "[physics]") {
+TEST_CASE("Removing spheres removes their bonds and renumbers the others", "[unit]") {
   Simulation sim(test::table(stalk_pair(), test::stalk(youngs_modulus)), contact::ContactLaw{});
   sim.set_gravity(Vec3::Zero());
   // Two bonded pairs, one at x = 0 and one at x = 1 m; the first is stretched apart slowly.

@@ -56,7 +56,7 @@ TEST_CASE("A sphere bounces off a fixed sphere as off an immovable body: its own
   }
 }
 
-TEST_CASE("A fixed clump stays put under gravity and a load, and a checkpoint keeps it fixed", "[physics]") {
+TEST_CASE("A fixed clump stays put under gravity and a load, and a checkpoint keeps it fixed", "[unit]") {
   material::PairParameters pair;
   pair.restitution = 0.3;
   pair.sliding_friction = 0.5;

@@ -76,7 +76,7 @@ TEST_CASE("A pile settling in a cylinder loses its energy, stays bounded and kee
   CHECK(-sim.wall_force(0).z() == Approx(weight).epsilon(0.02));
 }
 
-TEST_CASE("Forces do not depend on the number of threads beyond round-off, and repeat exactly", "[physics]") {
+TEST_CASE("Forces do not depend on the number of threads beyond round-off, and repeat exactly", "[unit]") {
   Simulation base = pile(600, 11);
   base.run(static_cast<std::size_t>(0.15 / base.time_step()));  // a packed, colliding state
   const auto state = base.save_state();
@@ -96,7 +96,7 @@ TEST_CASE("Forces do not depend on the number of threads beyond round-off, and r
   CHECK(two.save_state() == two_again.save_state());
 }
 
-TEST_CASE("A run restarted from a checkpoint continues bit for bit", "[physics]") {
+TEST_CASE("A run restarted from a checkpoint continues bit for bit", "[unit]") {
   Simulation first = pile(300, 3);
   first.run(500);
   const auto checkpoint = first.save_state();
@@ -109,7 +109,7 @@ TEST_CASE("A run restarted from a checkpoint continues bit for bit", "[physics]"
 }
 
 TEST_CASE("Neutral models change nothing: rolling none equals cdt with mu_r = 0, cohesion none equals linear at 0",
-          "[physics]") {
+          "[unit]") {
   auto run = [](const std::string& rolling, const std::string& cohesion) {
     Simulation sim = pile(200, 5, test::law("hertz", "hertz_mindlin", "mindlin", rolling, cohesion), 0.0);
     sim.run(800);
@@ -207,7 +207,7 @@ TEST_CASE("Insertion is reproducible from its seed and never overlaps", "[unit]"
   }
 }
 
-TEST_CASE("Spatial sorting renumbers spheres but leaves the motion unchanged beyond round-off", "[physics]") {
+TEST_CASE("Spatial sorting renumbers spheres but leaves the motion unchanged beyond round-off", "[unit]") {
   Simulation plain = pile(500, 13), sorted = pile(500, 13);
   sorted.set_spatial_sorting(true);
   plain.run(1500);

@@ -48,7 +48,7 @@ TEST_CASE("A rotating plane turns the pose of its points about the rotation cent
   CHECK(c->normal.z() == Approx(std::cos(M_PI / 4)).epsilon(1e-9));
 }
 
-TEST_CASE("A sphere sliding across a floor of 800 mesh triangles moves as on a plane", "[physics]") {
+TEST_CASE("A sphere sliding across a floor of 800 mesh triangles moves as on a plane", "[unit]") {
   // The mesh's candidate triangles are found at list builds; crossing edges and leaving the skin
   // of old triangles must neither lose the contact nor push twice.
   material::PairParameters pair;

@@ -141,7 +141,7 @@ TEST_CASE("A sphere thrown at a two-sided cylinder from inside or outside reboun
   CHECK(-v_in / speed == Approx(0.5).margin(0.05));  // the pair's restitution
 }
 
-TEST_CASE("A two-sided tube lifted past spheres resting on both sides of its wall leaves them in place", "[physics]") {
+TEST_CASE("A two-sided tube lifted past spheres resting on both sides of its wall leaves them in place", "[unit]") {
   // The repose apparatus in small: one sphere inside, one outside, each resting on the floor a
   // little away from the wall; the tube rises past them at 50 mm/s. A one-sided container would
   // pull the outside one through the wall.
