@@ -16,6 +16,7 @@ option(CALBENCH_BUILD_TESTS "Build the Catch2 test suite" ON)
 include(cmake/CalbenchDependencies.cmake)
 include(cmake/CalbenchTargets.cmake)
 
+add_subdirectory(common)
 add_subdirectory(data)
 add_subdirectory(dem)
 add_subdirectory(imaging)
