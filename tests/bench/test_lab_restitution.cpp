@@ -1,6 +1,6 @@
 // The restitution drop test (bench/lab/restitution.hpp; paper section 2.3.3, eq. 7): the filmed
 // and tracked drop gives back the contact's e where it should (a sphere, a stalk dropped flat),
-// and random stalks give less, by an amount pinned here.
+// and random stalks give less, by an amount pinned in tests/bench/golden/.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
@@ -9,6 +9,7 @@
 
 #include "bench/lab/restitution.hpp"
 #include "bench/particle/stalk_template.hpp"
+#include "tests/support/golden.hpp"
 #include "tests/support/run_command.hpp"
 
 using namespace calbench::lab::restitution;
@@ -89,7 +90,7 @@ TEST_CASE("A stalk dropped flat on N spheres rebounds like one sphere damped sqr
   CHECK(flat.camera_ratio == Approx(flat.true_ratio).margin(0.006));
 }
 
-TEST_CASE("Randomly oriented stalks give back less than the contact restitution as velocity ratio", "[regression]") {
+TEST_CASE("Randomly oriented stalks give back less than the contact restitution as velocity ratio, by the pinned amount", "[regression]") {
   auto s = defaults();
   s.level = "coarse";
   std::vector<double> ratio, energy, e7, camera_ratio;
@@ -112,12 +113,16 @@ TEST_CASE("Randomly oriented stalks give back less than the contact restitution 
   const double se = standard_error(ratio), se_camera = standard_error(camera_ratio);
   INFO("velocity ratio " << mean(ratio) << " (se " << se << "), camera " << mean(camera_ratio) << " (se " << se_camera
                          << "), energy e " << mean(energy) << ", eq. (7) camera " << mean(e7));
-  // Measured on these 8 drops (coarse level, default camera): the camera's V_i/V_0 (picture plane)
-  // 0.424, well below the input; the true 3D speed ratio 0.515 (sd 0.07: some drops rebound above
-  // 0.56 with the horizontal speed friction gives them). Pinned within four standard errors.
+  // The camera's V_i/V_0 (picture plane) lies well below the input.
   CHECK(mean(camera_ratio) + 2.0 * se_camera < 0.56);
-  CHECK(mean(camera_ratio) == Approx(0.4239).margin(4.0 * se_camera));
-  CHECK(mean(ratio) == Approx(0.5145).margin(4.0 * se));
+  // By how much is the particle's shape, with no closed form: the means of these 8 drops (coarse
+  // level, default camera), measured by this case, are pinned in tests/bench/golden/ within four
+  // standard errors: camera 0.424, the true 3D speed ratio 0.515 (sd 0.07: some drops rebound above
+  // 0.56 with the horizontal speed friction gives them).
+  const auto pins = calbench::test::golden_file("bench", "random_stalk_drops.txt");
+  CHECK(mean(camera_ratio) ==
+        Approx(calbench::test::golden_number(pins, "camera_velocity_ratio", mean(camera_ratio))).margin(4.0 * se_camera));
+  CHECK(mean(ratio) == Approx(calbench::test::golden_number(pins, "true_velocity_ratio", mean(ratio))).margin(4.0 * se));
 }
 
 TEST_CASE("calbench run restitution --quick writes a result with the camera and the true routes", "[cli]") {

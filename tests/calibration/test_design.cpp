@@ -303,8 +303,14 @@ TEST_CASE("the run order is a permutation fixed by the seed and changed by anoth
   CHECK(a.run_order == b.run_order);
   CHECK(a.run_order != c.run_order);
   CHECK(a.run_order != a.std_order);
-  // The order is pinned: std::mt19937_64's sequence is fixed by the standard and the shuffle uses
-  // raw words only, so a change here means a changed algorithm (old design files would not match).
+}
+
+TEST_CASE("the run order of the paper's CCD at seed 2026 is the pinned one on every platform", "[regression]") {
+  Design a = central_composite(paper_factors(), {AlphaRule::parse("rotatable"), 6, ""});
+  randomize_run_order(a, 2026);
+  // The order this shuffle gave when it was written. std::mt19937_64's sequence is fixed by the
+  // standard and the shuffle uses raw words only, so a change here means a changed algorithm
+  // (design files written before would not match).
   const std::vector<int> pinned{14, 17, 12, 6, 18, 13, 9, 10, 11, 8, 5, 1, 15, 19, 7, 3, 20, 4, 16, 2};
   CHECK(a.run_order == pinned);
 }

@@ -1,8 +1,8 @@
 // The neutral case of the bond model: a simulation without bonds must give, bit for bit, what the
-// code gave before bonds existed. The fingerprints below were recorded by this same file built on
-// commit 9dadc39 (the last commit without dem/bond/), Release, GCC 12, x86-64. If an intended
-// change of the force loop's summation order (or another compiler) changes them, re-record them
-// from a build WITHOUT the change first, then check the change keeps them.
+// code without the bond model gives. The fingerprints are pinned in tests/dem/golden/ (one file a
+// case, tests/support/golden.hpp), recorded on x86-64 with GCC 12 in Release. They move with the
+// force loop's summation order or another compiler: to re-pin such an intended change, regenerate
+// them (CALBENCH_REGENERATE=1) from a build WITHOUT the change first, then check the change keeps them.
 #include <catch2/catch.hpp>
 #include <cstdint>
 #include <algorithm>
@@ -13,6 +13,7 @@
 #include "dem/particles/insertion.hpp"
 #include "tests/dem/helpers.hpp"
 #include "tests/dem/stalk_recipe.hpp"
+#include "tests/support/golden.hpp"
 
 using namespace calbench::dem;
 
@@ -52,7 +53,7 @@ material::PairParameters pair() {
 
 }  // namespace
 
-TEST_CASE("Free spheres settling with spatial sorting and no bonds give the pre-bond result bit for bit",
+TEST_CASE("Free spheres settling with spatial sorting and no bonds give their pinned state bit for bit",
           "[regression]") {
   Simulation sim(test::table(pair()), test::law("hertz", "hertz_mindlin", "mindlin", "cdt"));
   sim.add_wall(test::floor_plane());
@@ -68,12 +69,12 @@ TEST_CASE("Free spheres settling with spatial sorting and no bonds give the pre-
   INFO("fingerprint " << hex(fingerprint(sim)) << " after " << sim.step_count() << " steps, "
                       << sim.pair_contact_count() << " contacts");
   REQUIRE(sim.pair_contact_count() > 50);  // the run exercised the contact law
-  // Re-recorded on main without bond code after the step was fused into two passes (the kick now
-  // multiplies by 1/m, which changes round-off); the clump fingerprint below did not move.
-  CHECK(hex(fingerprint(sim)) == "0x125c89681decedf5");
+  const std::string actual = hex(fingerprint(sim));
+  CHECK(actual == calbench::test::golden(calbench::test::golden_file("dem", "free_spheres_settling.txt"),
+                                         "fingerprint", actual));
 }
 
-TEST_CASE("Stalk clumps dropped on a plate with no bonds give the pre-bond result bit for bit", "[regression]") {
+TEST_CASE("Stalk clumps dropped on a plate with no bonds give their pinned state bit for bit", "[regression]") {
   const auto t = test::cotton_stalk();
   const auto p = particle::build_stalk(t, t.level("medium"));
   Simulation sim(test::table(pair()), test::law("hertz", "hertz_mindlin", "mindlin", "epsd"));
@@ -96,5 +97,7 @@ TEST_CASE("Stalk clumps dropped on a plate with no bonds give the pre-bond resul
   INFO("fingerprint " << hex(fingerprint(sim)) << " after " << sim.step_count() << " steps, "
                       << sim.pair_contact_count() << " contacts, " << sim.wall_contact_count() << " wall contacts");
   REQUIRE(sim.wall_contact_count() > 0);
-  CHECK(hex(fingerprint(sim)) == "0x075ecc11070bd9ba");
+  const std::string actual = hex(fingerprint(sim));
+  CHECK(actual == calbench::test::golden(calbench::test::golden_file("dem", "stalk_clumps_dropped.txt"),
+                                         "fingerprint", actual));
 }
