@@ -24,6 +24,11 @@ add_subdirectory(calibration)
 add_subdirectory(bench)
 include(cmake/CalbenchMPI.cmake)
 
+# Which folder may include which (cmake/layering.rules); the test suite runs the same check.
+add_custom_target(check_layering
+  COMMAND sh ${PROJECT_SOURCE_DIR}/cmake/check_layering.sh ${PROJECT_SOURCE_DIR}
+  COMMENT "Checking the #include lines against cmake/layering.rules" VERBATIM)
+
 if(CALBENCH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

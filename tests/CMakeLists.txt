@@ -49,3 +49,10 @@ calbench_add_test_folder(dem LINK calbench_dem SUNDIALS::cvode SUNDIALS::nvecser
 calbench_add_test_folder(imaging LINK calbench_imaging)
 calbench_add_test_folder(bench LINK "$<LINK_LIBRARY:WHOLE_ARCHIVE,calbench_bench>")
 calbench_add_test_folder(data LINK calbench_data)
+
+# The layering of the folders (cmake/layering.rules): the checker must report a bad include by file,
+# line and rule on a tree made for it, and find none in this one.
+add_test(NAME "layering/unit: the include checker names each bad include by file, line and rule, and this tree has none"
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/layering/test_layering.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties("layering/unit: the include checker names each bad include by file, line and rule, and this tree has none"
+                     PROPERTIES LABELS unit TIMEOUT 120)
