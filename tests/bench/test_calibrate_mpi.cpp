@@ -1,4 +1,4 @@
-// `mpirun -np 3 calbench calibrate` (issue 9) on the cheapest lab test (the immersion half of
+// `mpirun -np 3 calbench calibrate` on the cheapest lab test (the immersion half of
 // `calbench run density` at its quick fidelity, a few seconds a run): the same database as the
 // serial command, a worker rank killed for real and the campaign finished by the same command, and
 // a bad campaign file ending every rank. Only in builds with MPI (CALBENCH_WITH_MPI); each test

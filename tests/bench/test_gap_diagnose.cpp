@@ -173,7 +173,7 @@ TEST_CASE("A signature's change has the se of its paired repeats, or of independ
 }
 
 TEST_CASE("The re-calibration moves the means only: a probe with wider error bars does not win by them", "[unit]") {
-  // The paper's repose at default fidelity (seventh session): the neutral probe 34.45 +- 0.62, the band
+  // The paper's repose at default fidelity: the neutral probe 34.45 +- 0.62, the band
   // moved down (-0.1) 34.92 +- 1.01, up (+0.1) 32.87 +- 0.76; the baseline 34.72 +- 0.58 (5 piles)
   // against 26.45 +- 0.127. Moving the se with the probes chose -0.1, away from the measurement.
   const auto p = number_parameter("band_shift", 0.0, -0.1, 0.1);
