@@ -25,6 +25,14 @@
 namespace calbench::report {
 namespace {
 
+// The response surfaces' colour scale: viridis (matplotlib's, van der Walt and Smith), perceptually
+// uniform, so equal steps of the response look like equal steps of colour, it reads in grey and to
+// colour-blind readers; a rainbow's bright yellow and cyan bands suggest edges the surface does not
+// have. Ten points of its table, at equal spacing, interpolated by gnuplot.
+constexpr const char* viridis_palette =
+    "set palette defined (0 '#440154', 1 '#482878', 2 '#3e4989', 3 '#31688e', 4 '#26828e', 5 '#1f9e89', "
+    "6 '#35b779', 7 '#6ece58', 8 '#b5de2b', 9 '#fde725')\n";
+
 namespace fs = std::filesystem;
 namespace cal = calbench::calibration;
 namespace cp = calbench::campaign;
@@ -579,7 +587,7 @@ struct Writer {
                              "'\nset ylabel '" + c.factors[b].symbol + " " + c.factors[b].name + "'\nset cbrange [" +
                              number(lo, 6) + ":" + number(hi, 6) + "]\nset cblabel '" + c.response_name +
                              "'\nset xrange [" + number(fa.low, 6) + ":" + number(fa.high, 6) + "]\nset yrange [" +
-                             number(fb.low, 6) + ":" + number(fb.high, 6) + "]\nset palette rgb 33,13,10\n";
+                             number(fb.low, 6) + ":" + number(fb.high, 6) + "]\n" + viridis_palette;
         if (comparable()) script += "set multiplot layout 1,2\n";
         script += panel(fo, "calbench");
         if (comparable()) script += panel(fp, "paper eq. (10) (EDEM)") + "unset multiplot\n";

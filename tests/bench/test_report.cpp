@@ -249,6 +249,18 @@ TEST_CASE("A report on a campaign with EDEM's Table 3 as responses shows zero di
   CHECK_THAT(gap_html, Catch::Contains("not measured independently (calibrated only)"));
   CHECK(fs::exists(r.figures / "gap_residuals.png"));
   CHECK(fs::exists(r.figures / "gap_residuals.gp"));
+  // The response surfaces (Figure 10's counterparts) are coloured with viridis, not a rainbow.
+  int surfaces = 0;
+  for (const auto& e : fs::directory_iterator(r.figures)) {
+    const auto name = e.path().filename().string();
+    if (name.rfind("contour_", 0) != 0 || e.path().extension() != ".gp") continue;
+    INFO(name);
+    ++surfaces;
+    const std::string gp = calbench::io::read_file(e.path());
+    CHECK_THAT(gp, Catch::Contains("set palette defined (0 '#440154'") && Catch::Contains("9 '#fde725')"));
+    CHECK_THAT(gp, !Catch::Contains("palette rgb"));
+  }
+  CHECK(surfaces == 3);  // one per pair of the three factors
   CHECK_THAT(gap_html, Catch::Contains("image_threshold") && Catch::Contains("drop_height"));
   CHECK_THAT(gap_html, Catch::Contains("restitution.restitution +4.20 → +0.30"));
   CHECK_THAT(gap_html, Catch::Contains("χ² 20.1 ± 2 over 1 observables, rms z 4.48"));
