@@ -23,6 +23,7 @@
 #include "bench/io/files.hpp"
 #include "bench/version.hpp"
 #include "data/embedded.hpp"
+#include "common/number_text.hpp"
 
 namespace calbench::campaign {
 namespace fs = std::filesystem;
@@ -38,11 +39,7 @@ double now_seconds() {
 }
 
 // The shortest text that reads back as the same double (0.45, not 0.45000000000000001).
-std::string number_text(double v) {
-  char buf[40];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
+std::string number_text(double v) { return common::shortest_text(v); }
 
 // The campaign as the folder holds it: the stored text, with its lab config from the folder.
 Campaign campaign_in_folder(const fs::path& dir, const std::string& text) {

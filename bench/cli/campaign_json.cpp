@@ -9,6 +9,10 @@ namespace calbench::cli {
 namespace cp = calbench::campaign;
 using ojson = nlohmann::ordered_json;
 
+ojson counts_json(const cp::StatusCounts& c) {
+  return {{"pending", c.pending}, {"running", c.running}, {"done", c.done}, {"failed", c.failed}, {"total", c.total()}};
+}
+
 ojson verification_json(const cp::CampaignFolder& folder, const ojson& analysis) {
   const double target = *folder.campaign.target;
   ojson runs = ojson::array();

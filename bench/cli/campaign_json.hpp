@@ -9,6 +9,10 @@
 
 namespace calbench::cli {
 
+/// A campaign's run counts as both `campaign` and `calibrate` print them: pending, running, done,
+/// failed, total.
+nlohmann::ordered_json counts_json(const campaign::StatusCounts& c);
+
 /// From the database's verification rows and the stored analysis JSON (its "optimum"); the campaign
 /// must have a target.
 nlohmann::ordered_json verification_json(const campaign::CampaignFolder& folder, const nlohmann::ordered_json& analysis);

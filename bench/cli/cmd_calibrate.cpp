@@ -29,6 +29,7 @@
 #include "bench/campaign/mpi/mpi_runner.hpp"
 #include "bench/cli/campaign_json.hpp"
 #include "bench/cli/command.hpp"
+#include "common/number_text.hpp"
 
 namespace calbench::cli {
 namespace {
@@ -45,15 +46,7 @@ struct Args {
   bool no_progress = false;
 };
 
-std::string fmt(double v, const char* format = "%.6g") {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
-}
-
-ojson counts_json(const cp::StatusCounts& c) {
-  return {{"pending", c.pending}, {"running", c.running}, {"done", c.done}, {"failed", c.failed}, {"total", c.total()}};
-}
+std::string fmt(double v, const char* format = "%.6g") { return common::printf_text(format, v); }
 
 ojson session_json(const cp::RunnerReport& r) {
   return {{"jobs", r.jobs}, {"reset_running", r.reset_running}, {"launched", r.launched},

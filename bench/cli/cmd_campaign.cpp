@@ -32,6 +32,7 @@
 #include "bench/campaign/runner.hpp"
 #include "bench/cli/campaign_json.hpp"
 #include "bench/cli/command.hpp"
+#include "common/number_text.hpp"
 
 namespace calbench::cli {
 namespace {
@@ -49,15 +50,7 @@ struct Args {
   bool no_progress = false;
 };
 
-std::string fmt(double v, const char* format = "%.6g") {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
-}
-
-ojson counts_json(const cp::StatusCounts& c) {
-  return {{"pending", c.pending}, {"running", c.running}, {"done", c.done}, {"failed", c.failed}, {"total", c.total()}};
-}
+std::string fmt(double v, const char* format = "%.6g") { return common::printf_text(format, v); }
 
 ojson named(const cp::Campaign& c, const std::vector<double>& v) {
   ojson j = ojson::object();

@@ -15,6 +15,7 @@
 #include "bench/cli/rsm_model_options.hpp"
 #include "calibration/rsm/analysis.hpp"
 #include "calibration/rsm/response_curves.hpp"
+#include "common/number_text.hpp"
 
 namespace calbench::cli {
 namespace {
@@ -29,11 +30,7 @@ struct AnalyzeArgs : ModelArgs {
   bool json = false;
 };
 
-std::string fmt(const char* format, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
-}
+std::string fmt(const char* format, double v) { return common::printf_text(format, v); }
 
 std::string value(double v) { return std::isfinite(v) ? fmt("%.6g", v) : "n/a"; }
 std::string fixed(const char* format, double v) { return std::isfinite(v) ? fmt(format, v) : "n/a"; }

@@ -22,6 +22,7 @@
 #include "bench/io/rsm_json.hpp"
 #include "calibration/optimize/optimizer.hpp"
 #include "calibration/rsm/analysis.hpp"
+#include "common/number_text.hpp"
 
 namespace calbench::cli {
 namespace {
@@ -64,11 +65,7 @@ cal::ResponseGoal response_goal(const OptimizeArgs& a, const cal::Analysis& an) 
   return g;
 }
 
-std::string fmt(double v, const char* format = "%.6g") {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
-}
+std::string fmt(double v, const char* format = "%.6g") { return common::printf_text(format, v); }
 
 std::string pad(const std::string& s, std::size_t width) {
   return s.size() >= width ? s : std::string(width - s.size(), ' ') + s;

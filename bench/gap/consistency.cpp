@@ -1,4 +1,5 @@
 #include "bench/gap/consistency.hpp"
+#include "common/number_text.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -29,11 +30,7 @@ const std::vector<ParameterSpec>& specs() {
   return s;
 }
 
-std::string format(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
+std::string format(const char* f, double v) { return common::printf_text(f, v); }
 
 const Residual* residual_of(const WhereReport& where, const std::string& test, const std::string& observable) {
   for (const auto& t : where.tests)

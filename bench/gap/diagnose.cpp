@@ -14,6 +14,7 @@
 #include "bench/campaign/analysis.hpp"
 #include "bench/campaign/runner.hpp"
 #include "bench/lab/lab_test.hpp"
+#include "common/number_text.hpp"
 
 namespace calbench::gap {
 namespace fs = std::filesystem;
@@ -64,11 +65,7 @@ double brent_refine(ScanContext& context, double a, double m, double b) {
   return best;
 }
 
-std::string format(const char* f, double v) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, f, v);
-  return buffer;
-}
+std::string format(const char* f, double v) { return common::printf_text(f, v); }
 
 std::string value_text(const EffectValue& v) {
   if (std::holds_alternative<std::string>(v)) return std::get<std::string>(v);

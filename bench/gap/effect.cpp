@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "bench/lab/lab_test.hpp"
+#include "common/number_text.hpp"
 
 namespace calbench::gap {
 namespace {
@@ -22,11 +23,7 @@ const std::vector<std::string>& stages() {
   return s;
 }
 
-std::string shortest(double v) {
-  char buffer[64];
-  const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return std::string(buffer, r.ptr);
-}
+std::string shortest(double v) { return common::shortest_text(v); }
 
 }  // namespace
 

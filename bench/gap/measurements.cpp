@@ -10,14 +10,13 @@
 #include "bench/io/files.hpp"
 #include "bench/paper/paper_data.hpp"
 #include "data/embedded.hpp"
+#include "common/number_text.hpp"
 
 namespace calbench::gap {
 namespace {
 
 std::string shortest(double v) {
-  char buffer[64];
-  const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
-  std::string s(buffer, r.ptr);
+  std::string s = common::shortest_text(v);
   // TOML floats need a '.' or an exponent to stay floats.
   if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
   return s;

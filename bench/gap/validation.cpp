@@ -14,6 +14,7 @@
 #include "bench/gap/synth.hpp"
 #include "bench/io/files.hpp"
 #include "bench/lab/lab_test.hpp"
+#include "common/number_text.hpp"
 
 namespace calbench::gap {
 namespace fs = std::filesystem;
@@ -30,11 +31,7 @@ std::string join(const std::vector<std::string>& list, const std::string& separa
   return out;
 }
 
-std::string format(const char* f, double v) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, f, v);
-  return buffer;
-}
+std::string format(const char* f, double v) { return common::printf_text(f, v); }
 
 // FNV-1a, 64 bit: a stable hash of the case id (std::hash may differ between libraries).
 std::uint64_t fnv1a(const std::string& s) {

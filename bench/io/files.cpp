@@ -1,34 +1,14 @@
 #include "bench/io/files.hpp"
-
-#include <unistd.h>
+#include "common/atomic_file.hpp"
 
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
-#include <system_error>
 
 namespace calbench::io {
 
 void write_file_atomically(const std::filesystem::path& path, const std::string& contents) {
-  namespace fs = std::filesystem;
-  const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  const fs::path tmp = dir / ("." + path.filename().string() + ".tmp" + std::to_string(::getpid()));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << contents;
-    out.flush();
-    if (!out) {
-      fs::remove(tmp, ec);
-      throw std::runtime_error("cannot write '" + path.string() + "'");
-    }
-  }
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw std::runtime_error("cannot write '" + path.string() + "': " + ec.message());
-  }
+  common::write_file_atomically(path, contents);
 }
 
 std::string read_file(const std::filesystem::path& path) {

@@ -19,6 +19,7 @@
 #include "imaging/image_file.hpp"
 #include "imaging/line_fit.hpp"
 #include "imaging/preprocess.hpp"
+#include "common/number_text.hpp"
 
 namespace calbench::lab::restitution {
 namespace {
@@ -29,11 +30,7 @@ using imaging::render::Sphere;
 
 constexpr double gravity = 9.81;  // [m/s^2] the simulation's and the experimenter's g
 
-std::string format(const char* fmt, double a) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, fmt, a);
-  return buffer;
-}
+std::string format(const char* fmt, double a) { return common::printf_text(fmt, a); }
 
 // The spheres of clump 0 as the renderer wants them, taken back by `behind` seconds along their
 // velocities: the step that crosses a frame's time overshoots it by up to one time step, which at
