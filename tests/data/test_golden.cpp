@@ -45,8 +45,11 @@ TEST_CASE("A pinned value is read back to compare with, and rewritten in place o
   CHECK(golden_number(file, "ratio", 1.0, false) == 0.1 + 0.2);  // read back as the same double
   CHECK(golden(file, "missing", "1", true) == "1");
   CHECK(golden_value(file, "missing") == std::optional<std::string>("1"));
-  // A pin that is not a number is reported as such.
-  CHECK_THROWS_WITH(golden_number(file, "name", 1.0, false), Catch::Contains("not a number"));
+  // A pin that is not a number, or not only one, is reported as such.
+  CHECK(golden(file, "word", "0.5 and more", true) == "0.5 and more");
+  CHECK_THROWS_WITH(golden_number(file, "word", 1.0, false), Catch::Contains("'word'") && Catch::Contains("not a number"));
+  CHECK(golden(file, "word", "none", true) == "none");
+  CHECK_THROWS_WITH(golden_number(file, "word", 1.0, false), Catch::Contains("not a number"));
 }
 
 TEST_CASE("The regenerate switch is CALBENCH_REGENERATE=1 and nothing else", "[unit]") {

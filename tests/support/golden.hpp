@@ -102,11 +102,16 @@ inline std::string golden(const std::filesystem::path& file, const std::string& 
 inline double golden_number(const std::filesystem::path& file, const std::string& key, double actual,
                             bool regenerate = regenerating()) {
   const auto text = golden(file, key, common::shortest_text(actual), regenerate);
+  std::size_t used = 0;
+  double value = 0.0;
   try {
-    return std::stod(text);
+    value = std::stod(text, &used);
   } catch (const std::exception&) {
-    throw std::runtime_error("pinned value '" + key + "' in " + file.string() + " is not a number: '" + text + "'");
+    used = 0;
   }
+  if (used == 0 || used != text.size())
+    throw std::runtime_error("pinned value '" + key + "' in " + file.string() + " is not a number: '" + text + "'");
+  return value;
 }
 
 }  // namespace calbench::test
