@@ -35,13 +35,15 @@ function(calbench_add_test_folder folder)
   calbench_warnings(${target})
   set(unlabelled "")
   foreach(label IN LISTS CALBENCH_TEST_LABELS)
+    # --warn NoTests: a ctest entry whose name selects no case fails instead of passing empty (a ';'
+    # in a case's name splits it into two entries, neither of which names the case).
     catch_discover_tests(${target} TEST_SPEC "[${label}]" TEST_PREFIX "${folder}/${label}: "
-                         PROPERTIES LABELS ${label} TIMEOUT 1500)
+                         EXTRA_ARGS --warn NoTests PROPERTIES LABELS ${label} TIMEOUT 1500)
     string(APPEND unlabelled "~[${label}]")
   endforeach()
   # A test case without a label tag still runs, under the label `unlabelled`.
   catch_discover_tests(${target} TEST_SPEC "${unlabelled}" TEST_PREFIX "${folder}/unlabelled: "
-                       PROPERTIES LABELS unlabelled)
+                       EXTRA_ARGS --warn NoTests PROPERTIES LABELS unlabelled)
 endfunction()
 
 calbench_add_test_folder(calibration LINK calbench_calibration calbench_data)

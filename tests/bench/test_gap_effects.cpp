@@ -343,7 +343,7 @@ TEST_CASE("Re-measuring a repose run's piles gives what simulating them again gi
   CHECK_THROWS_WITH(lab::run_lab_test("repose", other), Contains("measurement.piles_from") && Contains("does not exist"));
 }
 
-TEST_CASE("An observation effect's repose probes re-measure the neutral probe's piles; other effects simulate",
+TEST_CASE("An observation effect's repose probes re-measure the neutral probe's piles, and other effects simulate",
           "[unit]") {
   static test::TemporaryFolder folder;
   gap::SignatureRunOptions o;

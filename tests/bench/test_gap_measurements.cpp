@@ -81,7 +81,7 @@ TEST_CASE("A measurement file is read strictly, errors naming the file line and 
              Contains("rolling.rolling_friction.dof"));
 }
 
-TEST_CASE("A fitted quantity's standard error and dof are read as given; sd over n repeats has n - 1 dof", "[unit]") {
+TEST_CASE("A fitted quantity's standard error and dof are read as given, and sd over n repeats has n - 1 dof", "[unit]") {
   const auto set = parse(
       "[rolling.rolling_friction]\nmean = 0.11\nstandard_error = 0.002\ndof = 14\n"
       "[rolling.intercept]\nmean = 0.3\nstandard_error = 0.01\n"
