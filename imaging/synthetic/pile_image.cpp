@@ -145,6 +145,37 @@ PileImage make_pile_image(const PileImageSpec& spec) {
       ++placed;
     }
   }
+  // Strays and edge objects are not the pile: drawn on the background in the pile's colour, so
+  // that the coverage (the truth) does not hold them.
+  if (spec.stray_length_fraction > 0.0) {
+    const double thickness = spec.stray_thickness_fraction * pile_height;
+    const double length = spec.stray_length_fraction * pile_height;
+    const double beta = spec.stray_angle_deg * degree;
+    // The rod's axis starts half a thickness above the floor; it reaches the left side (at a
+    // third of its length past the start) and runs on into the pile.
+    const double reach = length / 3.0;
+    const double start_h = 0.5 * thickness;
+    // Start so that the axis meets the side line at reach: start_x + reach cos(beta) on the side at height start_h + reach sin(beta).
+    const double meet_h = start_h + reach * std::sin(beta);
+    const double start_x = left_at(meet_h).x - reach * std::cos(beta) - 0.5 * thickness / std::sin(std::atan(tan_left));
+    const cv::Point2d a(start_x, base_y - start_h),
+        b(start_x + length * std::cos(beta), base_y - start_h - length * std::sin(beta));
+    cv::Mat rod = cv::Mat::zeros(coverage.size(), CV_8UC1);
+    cv::line(rod, fixed(a.x, a.y), fixed(b.x, b.y), cv::Scalar(255), static_cast<int>(std::lround(thickness)), cv::LINE_AA,
+             shift);
+    background.setTo(pile_colour, rod);
+  }
+  if (spec.edge_objects) {
+    cv::Mat objects = cv::Mat::zeros(coverage.size(), CV_8UC1);
+    const double leg = 0.035 * width;
+    const double foot_x = std::min(width - leg, right_toe + 0.06 * width);
+    cv::line(objects, fixed(foot_x, height + leg), fixed(width + leg, 0.45 * height), cv::Scalar(255),
+             static_cast<int>(std::lround(leg)), cv::LINE_AA, shift);
+    const double cylinder_half = 0.2 * pile_height / tan_left;
+    cv::rectangle(objects, cv::Rect2d(apex_x - cylinder_half, -10.0, 2.0 * cylinder_half,
+                                      10.0 + base_y - 1.04 * pile_height), cv::Scalar(255), cv::FILLED);
+    background.setTo(pile_colour, objects);
+  }
   cv::Mat alpha, composed;
   coverage.convertTo(alpha, CV_32F, 1.0 / 255.0);
   cv::blendLinear(pile, background, alpha, 1.0 - alpha, composed);
@@ -170,6 +201,11 @@ PileImage make_pile_image(const PileImageSpec& spec) {
     cv::Mat light3;
     cv::merge(std::vector<cv::Mat>{light, light, light}, light3);
     cv::multiply(composed, light3, composed);
+  }
+  if (spec.roll_deg != 0.0) {
+    const cv::Mat turn = cv::getRotationMatrix2D(cv::Point2f(0.5f * spec.width_px, 0.5f * spec.height_px), spec.roll_deg, 1.0);
+    cv::warpAffine(composed, composed, turn, composed.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    cv::warpAffine(coverage, coverage, turn, coverage.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
   }
   if (spec.blur_sigma_px > 0.0) cv::GaussianBlur(composed, composed, cv::Size(0, 0), spec.blur_sigma_px);
   if (spec.noise_sigma_gray > 0.0) {

@@ -44,6 +44,19 @@ struct PileImageSpec {
   bool textured_background = false;
   bool clutter = false;
   int base_plate_px = 0;           ///< [px] height of a full-width strip under the base line, in the pile's colour
+  /// A stray stalk against the left toe, in the pile's colour: a rod of this length and thickness
+  /// (fractions of the pile's height; 0: none) with one end on the floor past the toe, rising at
+  /// stray_angle_deg towards the pile until it rests on (and disappears into) the left side.
+  double stray_length_fraction = 0.0;
+  double stray_thickness_fraction = 0.06;
+  double stray_angle_deg = 15.0;
+  /// Objects entering the frame at its edges, in the pile's colour: a tripod leg from the bottom
+  /// edge right of the pile's right toe, leaning into the frame, and the lifted cylinder's lower end
+  /// hanging from the top edge above the apex with a gap of 4% of the pile's height.
+  bool edge_objects = false;
+  /// [deg] camera roll: the finished scene (before blur, noise and JPEG) rotated counter-clockwise
+  /// by this about the frame's centre, edges replicated; the angles against the base line stay the truth.
+  double roll_deg = 0.0;
   std::uint64_t seed = 1;
 };
 
