@@ -67,6 +67,18 @@ std::vector<std::filesystem::path> write_stages(const ReposeImageStages& stages,
   return written;
 }
 
+cv::Mat stage_thumbnail(const ReposeImageStages& stages, int width_px) {
+  const auto named = stages.named();
+  if (named.empty() || width_px <= 0) return {};
+  const cv::Mat& last = named.back().second;
+  cv::Mat small;
+  const double scale = static_cast<double>(width_px) / last.cols;
+  cv::resize(last, small, cv::Size(width_px, std::max(1, static_cast<int>(std::lround(last.rows * scale)))), 0, 0,
+             scale < 1.0 ? cv::INTER_AREA : cv::INTER_LINEAR);
+  if (small.channels() == 1) cv::cvtColor(small, small, cv::COLOR_GRAY2BGR);
+  return small;
+}
+
 namespace {
 
 // Where the working image sits in the original one: original = origin + working / scale.
@@ -116,10 +128,76 @@ void draw_lines(cv::Mat& canvas, const ReposeImageResult& r, const Frame& frame)
               right_colour, thickness);
 }
 
+// Toe strays: a stalk lying on a side at its toe raises the profile above the side's line over a
+// stretch that starts at the toe. For each side, the profile points in the fitted x band are
+// taken from the toe towards the apex, and a reference line is fitted to the upper 60% of them
+// (which a stray at the toe does not reach); an excursion is a run of consecutive points above
+// that line;
+// one that begins in the lowest 40% of the band and rises more than
+// max(4 x 1.4826 x median |residual| of the upper part, 2% of the pile height) above it is a stray, and all its
+// points (and the points beyond it towards the toe, below the band) are marked. Rough surface bumps
+// stay within the threshold; a stalk is one to several stalk diameters, 5-25% of the height.
+// Returns the number of points newly marked.
+std::size_t mark_toe_strays(const std::vector<double>& x, const std::vector<double>& height, const ProfileFit& fit,
+                            const SideBand& band, std::vector<char>& stray) {
+  std::size_t marked = 0;
+  for (const bool left : {true, false}) {
+    const SideFit& side = left ? fit.left : fit.right;
+    const double b = side.line.slope, a = side.line.intercept;
+    if (b == 0.0) continue;
+    const double x_toe = (band.toe_fraction * fit.height - a) / b, x_apex = (band.apex_fraction * fit.height - a) / b;
+    const double lo = std::min(x_toe, x_apex), hi = std::max(x_toe, x_apex);
+    std::vector<std::size_t> order;
+    for (std::size_t i = 0; i < x.size(); ++i)
+      if (!stray[i] && x[i] >= lo && x[i] <= hi && (left ? x[i] < fit.apex_x : x[i] > fit.apex_x)) order.push_back(i);
+    if (order.size() < 10) continue;
+    std::sort(order.begin(), order.end(), [&](std::size_t p, std::size_t q) { return left ? x[p] < x[q] : x[p] > x[q]; });
+    // The reference line: the upper 60% of the band, which a stray at the toe does not reach.
+    const std::size_t lowest = static_cast<std::size_t>(0.4 * static_cast<double>(order.size()));
+    std::vector<double> upper_x, upper_h;
+    for (std::size_t k = lowest; k < order.size(); ++k) {
+      upper_x.push_back(x[order[k]]);
+      upper_h.push_back(height[order[k]]);
+    }
+    const LineFit reference = fit_line(upper_x, upper_h);
+    std::vector<double> residual(order.size()), magnitude;
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      residual[k] = height[order[k]] - (reference.intercept + reference.slope * x[order[k]]);
+      if (k >= lowest) magnitude.push_back(std::fabs(residual[k]));
+    }
+    std::nth_element(magnitude.begin(), magnitude.begin() + static_cast<std::ptrdiff_t>(magnitude.size() / 2),
+                     magnitude.end());
+    const double sigma = 1.4826 * magnitude[magnitude.size() / 2];
+    const double threshold = std::max(4.0 * sigma, 0.02 * fit.height);
+    for (std::size_t k = 0; k < order.size();) {
+      if (residual[k] <= 0.0) {
+        ++k;
+        continue;
+      }
+      std::size_t end = k;
+      double peak = 0.0;
+      while (end < order.size() && residual[end] > 0.0) peak = std::max(peak, residual[end++]);
+      if (k <= lowest && peak > threshold) {
+        for (std::size_t m = k; m < end; ++m) stray[order[m]] = 1, ++marked;
+        // Towards the toe from the run, below the band: the stray's foot.
+        const double from = x[order[k]];
+        for (std::size_t i = 0; i < x.size(); ++i)
+          if (!stray[i] && (left ? x[i] < from : x[i] > from) &&
+              height[i] > std::max(0.0, reference.intercept + reference.slope * x[i])) {
+            stray[i] = 1;
+            ++marked;
+          }
+      }
+      k = end;
+    }
+  }
+  return marked;
+}
+
 // Stages (d)-(f) from a binary image at the working scale.
 ReposeImageResult measure_binary(const cv::Mat& binary, const SilhouetteOptions& silhouette_options,
                                  const SideBand& band, std::string_view where, const Frame& frame,
-                                 const cv::Mat& input, ReposeImageStages* stages) {
+                                 const cv::Mat& input, ReposeImageStages* stages, bool cut_toe_strays) {
   const Silhouette silhouette = extract_silhouette(binary, silhouette_options, where);
   if (stages) stages->filled = silhouette.mask;
   const HeightProfile profile = column_heights(silhouette);
@@ -128,7 +206,22 @@ ReposeImageResult measure_binary(const cv::Mat& binary, const SilhouetteOptions&
     x[i] = frame.origin.x + profile.x[i] / frame.scale_x;
     height[i] = profile.height[i] / frame.scale_y;
   }
-  const ProfileFit fit = fit_profile_sides(x, height, band, where, 10);
+  ProfileFit fit = fit_profile_sides(x, height, band, where, 10);
+  // Strays lying on a toe (see toe_strays): their columns are left out and the sides refitted.
+  std::vector<char> stray(x.size(), 0);
+  if (cut_toe_strays) {
+    for (int pass = 0; pass < 3; ++pass) {
+      const std::size_t found = mark_toe_strays(x, height, fit, band, stray);
+      if (found == 0) break;
+      std::vector<double> kept_x, kept_h;
+      for (std::size_t i = 0; i < x.size(); ++i)
+        if (!stray[i]) {
+          kept_x.push_back(x[i]);
+          kept_h.push_back(height[i]);
+        }
+      fit = fit_profile_sides(kept_x, kept_h, band, where, 10);
+    }
+  }
   const std::string at(where);
   if (!(fit.left.line.slope > 0.0) || !(fit.right.line.slope < 0.0)) {
     std::ostringstream message;
@@ -145,12 +238,32 @@ ReposeImageResult measure_binary(const cv::Mat& binary, const SilhouetteOptions&
   r.apex_x_px = fit.apex_x;
   r.apex_y_px = r.base_y_px - fit.height;
   r.base_strip = silhouette.base_strip;
+  r.excluded_pieces = silhouette.excluded_pieces;
+  r.excluded_area_px = cv::countNonZero(silhouette.excluded) / (frame.scale_x * frame.scale_y);
   r.working_scale = frame.scale_x;
-  r.profile_x_px = x;
-  r.profile_height_px = height;
+  r.profile_x_px.clear();
+  r.profile_height_px.clear();
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (stray[i]) {
+      ++r.toe_stray_columns;
+      continue;
+    }
+    r.profile_x_px.push_back(x[i]);
+    r.profile_height_px.push_back(height[i]);
+  }
   if (stages) {
     cv::Mat boundary(binary.size(), CV_8UC3, cv::Scalar(255, 255, 255));
     boundary.setTo(cv::Scalar(200, 200, 200), silhouette.mask);
+    boundary.setTo(cv::Scalar(0, 140, 255), silhouette.excluded);  // orange: not taken as pile
+    // A toe stray's columns: orange above the refitted line.
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      if (!stray[i]) continue;
+      const SideFit& side = x[i] < fit.apex_x ? fit.left : fit.right;
+      const double line_h = std::max(0.0, side.line.intercept + side.line.slope * x[i]);
+      const cv::Point2d top = frame.to_working(x[i], r.base_y_px - height[i]);
+      const cv::Point2d bottom = frame.to_working(x[i], r.base_y_px - line_h);
+      cv::line(boundary, top, bottom, cv::Scalar(0, 140, 255), 1);
+    }
     cv::drawContours(boundary, std::vector<std::vector<cv::Point>>{silhouette.contour}, 0, cv::Scalar(0, 0, 0), 1);
     const double low = band.toe_fraction * fit.height, high = band.apex_fraction * fit.height;
     for (std::size_t i = 0; i < x.size(); ++i) {
@@ -223,16 +336,37 @@ ReposeImageResult measure(const cv::Mat& image, cv::Size original, const ReposeI
     throw std::invalid_argument(message.str());
   }
   const Polarity polarity = options.polarity == Polarity::automatic ? detect_polarity(gray) : options.polarity;
-  const cv::Mat corrected = correct_illumination(gray, polarity, options.illumination);
-  if (stages) stages->grayscale = corrected;
+  cv::Mat corrected = correct_illumination(gray, polarity, options.illumination);
   double level = 0.0;
-  const cv::Mat binary = binarise(corrected, polarity, options.threshold, &level, options.adaptive_contrast_gray);
-  if (stages) stages->binarised = binary;
+  cv::Mat binary = binarise(corrected, polarity, options.threshold, &level, options.adaptive_contrast_gray);
   const SilhouetteOptions silhouette_options{options.open_radius_px * 1.0, options.min_area_fraction,
                                              options.band.toe_fraction};
-  ReposeImageResult r = measure_binary(binary, silhouette_options, options.band, at, frame, working, stages);
+  BaseLine base;
+  bool levelled = false;
+  if (options.level) {
+    base = find_base_line(binary, silhouette_options);
+    if (base.found && std::fabs(base.roll_deg) >= level_deadband_deg) {
+      const cv::Point2f centre(0.5f * static_cast<float>(working.cols), 0.5f * static_cast<float>(working.rows));
+      cv::Mat rotated;
+      cv::warpAffine(working, rotated, cv::getRotationMatrix2D(centre, -base.roll_deg, 1.0), working.size(),
+                     cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+      working = rotated;
+      if (stages) stages->preprocessed = working;
+      corrected = correct_illumination(denoise(to_grayscale(working), options.denoise_sigma_px), polarity,
+                                       options.illumination);
+      binary = binarise(corrected, polarity, options.threshold, &level, options.adaptive_contrast_gray);
+      levelled = true;
+    }
+  }
+  if (stages) stages->grayscale = corrected;
+  if (stages) stages->binarised = binary;
+  ReposeImageResult r =
+      measure_binary(binary, silhouette_options, options.band, at, frame, working, stages, options.cut_toe_strays);
   r.polarity = polarity;
   r.threshold_gray = level;
+  r.roll_deg = base.roll_deg;
+  r.base_line_found = base.found;
+  r.levelled = levelled;
   r.image_size = original;
   return r;
 }
@@ -271,7 +405,7 @@ ReposeImageResult measure_silhouette(const cv::Mat& mask, const SideBand& band, 
   SilhouetteOptions silhouette_options;
   silhouette_options.open_radius_px = 0.0;
   silhouette_options.toe_fraction = band.toe_fraction;
-  ReposeImageResult r = measure_binary(binary, silhouette_options, band, where, Frame{}, binary, nullptr);
+  ReposeImageResult r = measure_binary(binary, silhouette_options, band, where, Frame{}, binary, nullptr, false);
   r.image_size = mask.size();
   return r;
 }

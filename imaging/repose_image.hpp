@@ -57,7 +57,13 @@ struct ReposeImageOptions {
   double adaptive_contrast_gray = adaptive_contrast_spec.default_value;
   double open_radius_px = open_radius_spec.default_value;
   double min_area_fraction = min_area_spec.default_value;
+  /// Leave out of each side's fit the columns of a stray lying on its toe (see repose_image.cpp).
+  bool cut_toe_strays = true;
   SideBand band;
+  /// Level a rolled camera: find the base line (find_base_line in silhouette.hpp) on a first
+  /// binarisation and, if it is tilted by level_deadband_deg or more, rotate the working image by
+  /// -roll about its centre and measure that. Off: the image rows are taken as horizontal.
+  bool level = true;
 
   /// Throws std::invalid_argument naming `where`, the key and its range for any value out of range.
   void validate(std::string_view where) const;
@@ -80,6 +86,14 @@ struct ReposeImageStages {
 std::vector<std::filesystem::path> write_stages(const ReposeImageStages& stages, const std::filesystem::path& dir,
                                                 const std::string& stem);
 
+/// A small copy, `width_px` wide, of the last stage that exists (the fit drawn on the input after a
+/// success; after a failure, how far the pipeline got), in BGR; empty if no stage exists.
+cv::Mat stage_thumbnail(const ReposeImageStages& stages, int width_px);
+
+/// A roll below this is left uncorrected (0.05 deg moves an angle by at most 0.05 deg), so that a
+/// level photograph is measured without resampling.
+inline constexpr double level_deadband_deg = 0.05;
+
 struct ReposeImageResult {
   /// Each side's line: height above the base line [px] against column x [px] of the original
   /// image; angle_deg the one-sided angle of repose.
@@ -92,6 +106,16 @@ struct ReposeImageResult {
   double threshold_gray = 0.0;              ///< the global gray level of the binarisation
   double working_scale = 1.0;               ///< working pixels per original pixel
   cv::Size image_size;                      ///< [px] original image
+  /// The base line's tilt against the image rows, counter-clockwise positive [deg] (0 if not
+  /// looked for or not found), and whether the image was rotated by -roll_deg to level it. When
+  /// it was, positions (apex, base line, profile) are in the levelled image: the original (or its
+  /// ROI) rotated about its centre.
+  double roll_deg = 0.0;
+  bool base_line_found = false;
+  bool levelled = false;
+  int excluded_pieces = 0;      ///< parts of the object not taken as pile (objects standing on the plate)
+  double excluded_area_px = 0;  ///< [px^2] their area, in pixels of the original image
+  int toe_stray_columns = 0;    ///< profile columns left out as a stray lying on a toe (repose_image.cpp)
   /// The surface profile the sides were fitted to: per column holding pile, its centre x [px] and
   /// the height of the topmost pile pixel above the base line [px], in original pixels.
   std::vector<double> profile_x_px, profile_height_px;
@@ -114,7 +138,7 @@ ReposeImageResult measure_repose_image_file(const std::filesystem::path& path, c
 /// Stages (d)-(f) only, for a silhouette such as a renderer's coverage mask: pile where coverage
 /// exceeds one half (above 127.5 for 8-bit, so a 0/255 mask; above 0.5 for floating point), then
 /// largest object, holes filled, the same apex and toe rule and line fits. No opening is applied
-/// (a rendered mask has no noise). Lengths in the result are pixels of the mask.
+/// (a rendered mask has no noise) and no strays are cut off (a renderer frames only the pile). Lengths in the result are pixels of the mask.
 ReposeImageResult measure_silhouette(const cv::Mat& mask, const SideBand& band, std::string_view where);
 
 }  // namespace calbench::imaging
