@@ -6,16 +6,33 @@
 //
 // angle_deg is the mean of the two one-sided angles. Every file is measured before anything is
 // printed, so a bad file (named in the message, exit status 2) leaves no partial report.
+//
+// A batch (a folder among the PHOTO arguments, or --group-by, or --out) measures every image it
+// can: an image that cannot be measured is listed under "failed" with the reason, the groups are
+// summarised (mean, sd, n, Student t 95% interval, outliers by 3 scaled MADs: imaging/batch.hpp),
+// --out writes results.csv, contact_sheet.html and its thumbnails, and the exit status is 1 if any
+// image failed (after everything else is written). See docs/imaging.md.
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <map>
+#include <optional>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
+
+#include <opencv2/core.hpp>
 
 #include <nlohmann/json.hpp>
 
 #include "bench/cli/command.hpp"
+#include "imaging/batch.hpp"
+#include "imaging/image_file.hpp"
 #include "imaging/repose_image.hpp"
 
 namespace calbench::cli {
@@ -26,6 +43,7 @@ namespace im = calbench::imaging;
 struct ImageArgs {
   std::vector<std::string> photos;
   std::string roi, debug_dir, threshold = "otsu", polarity = "auto", illumination = "polynomial";
+  std::string group_by, out_dir, level = "on", toe_strays = "on";
   im::ReposeImageOptions options;
   bool json = false;
 };
@@ -78,7 +96,310 @@ nlohmann::ordered_json to_json(const std::string& file, const im::ReposeImageRes
   j["working_scale"] = r.working_scale;
   j["image_width_px"] = r.image_size.width;
   j["image_height_px"] = r.image_size.height;
+  j["roll_deg"] = r.roll_deg;
+  j["base_line_found"] = r.base_line_found;
+  j["levelled"] = r.levelled;
+  j["excluded_pieces"] = r.excluded_pieces;
+  j["excluded_area_px"] = r.excluded_area_px;
+  j["toe_stray_columns"] = r.toe_stray_columns;
   return j;
+}
+
+// ---- batches --------------------------------------------------------------------------------
+
+bool is_image_name(const std::filesystem::path& path) {
+  static const std::set<std::string> extensions = {".png", ".jpg", ".jpeg", ".tif", ".tiff", ".bmp",
+                                                   ".webp", ".pgm", ".ppm", ".pnm", ".jp2"};
+  std::string ext = path.extension().string();
+  for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return extensions.count(ext) > 0;
+}
+
+// The PHOTO arguments with each folder replaced by its image files (by extension, sorted by name,
+// not recursive). A folder without images is an error naming it.
+std::vector<std::string> expand_photos(const std::vector<std::string>& photos, bool& any_folder) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> out;
+  any_folder = false;
+  for (const auto& photo : photos) {
+    std::error_code ec;
+    if (!fs::is_directory(photo, ec)) {
+      out.push_back(photo);
+      continue;
+    }
+    any_folder = true;
+    std::vector<std::string> found;
+    for (const auto& entry : fs::directory_iterator(photo, ec))
+      if (!entry.is_directory() && is_image_name(entry.path())) found.push_back(entry.path().string());
+    if (ec) throw InputError("'" + photo + "': the folder cannot be listed (" + ec.message() + ")");
+    if (found.empty())
+      throw InputError("'" + photo + "': the folder holds no image files (expected .png, .jpg, .tif, ... files)");
+    std::sort(found.begin(), found.end());
+    out.insert(out.end(), found.begin(), found.end());
+  }
+  return out;
+}
+
+struct BatchEntry {
+  std::string file, group, stem;
+  std::optional<im::ReposeImageResult> result;
+  std::string reason;  ///< why it could not be measured (result empty)
+  bool outlier = false;
+  std::string thumbnail;  ///< relative to --out, empty if none
+};
+
+struct GroupSummary {
+  std::string name;
+  std::vector<std::size_t> members;  ///< indices of measured entries
+  im::SampleSummary angle;
+  double left_mean = 0.0, right_mean = 0.0;
+};
+
+nlohmann::ordered_json number_or_null(double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nullptr; }
+
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (const char c : text) {
+    if (c == '"') quoted += '"';
+    quoted += c;
+  }
+  return quoted + "\"";
+}
+
+std::string html_text(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string number_text(double v, int digits) { return std::isfinite(v) ? fixed(v, digits) : std::string("-"); }
+
+const char* const outlier_rule =
+    "more than 3 scaled MADs from the group median: |angle - median| > 3 * 1.4826 * median(|angle - median|); "
+    "flagged, not removed";
+
+std::string batch_csv(const std::vector<BatchEntry>& entries) {
+  std::ostringstream csv;
+  csv << "file,group,status,left_deg,right_deg,angle_deg,left_r2,right_r2,pile_height_px,outlier,reason\n";
+  for (const auto& e : entries) {
+    csv << csv_field(e.file) << ',' << csv_field(e.group) << ',';
+    if (e.result) {
+      const auto& r = *e.result;
+      csv << "measured," << fixed(r.left.angle_deg, 4) << ',' << fixed(r.right.angle_deg, 4) << ','
+          << fixed(r.angle_deg(), 4) << ',' << fixed(r.left.line.r_squared, 5) << ','
+          << fixed(r.right.line.r_squared, 5) << ',' << fixed(r.height_px, 1) << ',' << (e.outlier ? "yes" : "no")
+          << ",\n";
+    } else {
+      csv << "failed,,,,,,,," << csv_field(e.reason) << '\n';
+    }
+  }
+  return csv.str();
+}
+
+std::string batch_html(const std::vector<BatchEntry>& entries, const std::vector<GroupSummary>& groups) {
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>calbench image: contact sheet</title>\n"
+       "<style>body{font-family:sans-serif;margin:1em}table{border-collapse:collapse}td,th{border:1px solid #bbb;"
+       "padding:2px 6px;text-align:right}figure{display:inline-block;margin:4px;padding:4px;border:3px solid #ddd;"
+       "vertical-align:top;width:250px;font-size:12px}figure img{width:240px}figure.outlier{border-color:#e08000}"
+       "figure.failed{border-color:#d00000}</style></head><body>\n"
+       "<h1>Angle of repose: contact sheet</h1>\n<table><tr><th>group</th><th>n</th><th>mean [deg]</th>"
+       "<th>sd [deg]</th><th>95% interval of the mean (Student t) [deg]</th><th>left mean</th><th>right mean</th>"
+       "<th>outliers</th><th>failed</th></tr>\n";
+  for (const auto& g : groups) {
+    std::size_t failed = 0;
+    for (const auto& e : entries)
+      if (!e.result && e.group == g.name) ++failed;
+    h << "<tr><td style=\"text-align:left\">" << html_text(g.name) << "</td><td>" << g.angle.n << "</td><td>"
+      << number_text(g.angle.mean, 2) << "</td><td>" << number_text(g.angle.sd, 2) << "</td><td>"
+      << number_text(g.angle.ci95_low, 2) << " to " << number_text(g.angle.ci95_high, 2) << "</td><td>"
+      << number_text(g.left_mean, 2) << "</td><td>" << number_text(g.right_mean, 2) << "</td><td>"
+      << g.angle.outliers() << "</td><td>" << failed << "</td></tr>\n";
+  }
+  h << "</table>\n<p>Outliers (orange frame): " << html_text(outlier_rule)
+    << ". Images that could not be measured have a red frame and the reason.</p>\n";
+  for (const auto& e : entries) {
+    const char* kind = !e.result ? "failed" : e.outlier ? "outlier" : "measured";
+    h << "<figure class=\"" << kind << "\">";
+    if (!e.thumbnail.empty()) h << "<img src=\"" << html_text(e.thumbnail) << "\" alt=\"" << html_text(e.file) << "\">";
+    h << "<figcaption><b>" << html_text(e.file) << "</b><br>group " << html_text(e.group) << "<br>";
+    if (e.result)
+      h << "angle " << fixed(e.result->angle_deg(), 2) << " deg (left " << fixed(e.result->left.angle_deg, 2)
+        << ", right " << fixed(e.result->right.angle_deg, 2) << ")" << (e.outlier ? "<br><b>OUTLIER</b>" : "");
+    else
+      h << "<b>NOT MEASURED</b>: " << html_text(e.reason);
+    h << "</figcaption></figure>\n";
+  }
+  h << "</body></html>\n";
+  return h.str();
+}
+
+void run_batch(const ImageArgs& args, const im::ReposeImageOptions& options, const std::vector<std::string>& photos) {
+  std::optional<std::regex> pattern;
+  if (!args.group_by.empty()) {
+    try {
+      pattern.emplace(args.group_by, std::regex::ECMAScript);
+    } catch (const std::regex_error& e) {
+      throw InputError("--group-by '" + args.group_by + "' is not a valid regular expression (" + e.what() +
+                       "; expected e.g. '^(px|py)_', the first capture group naming the group)");
+    }
+  }
+  const bool thumbnails = !args.out_dir.empty();
+  std::vector<BatchEntry> entries;
+  std::map<std::string, int> stems;
+  for (const auto& photo : photos) {
+    BatchEntry e;
+    e.file = photo;
+    e.stem = std::filesystem::path(photo).stem().string();
+    if (const int seen = stems[e.stem]++; seen > 0) e.stem += "_" + std::to_string(seen + 1);
+    e.group = "all";
+    if (pattern) {
+      const std::string name = std::filesystem::path(photo).filename().string();
+      std::smatch m;
+      if (!std::regex_search(name, m, *pattern)) {
+        e.group.clear();
+        e.reason = "the file name does not match --group-by '" + args.group_by + "'";
+        entries.push_back(e);
+        continue;
+      }
+      e.group = m.size() > 1 && m[1].matched ? m[1].str() : m[0].str();
+    }
+    im::ReposeImageStages stages;
+    const bool keep = thumbnails || !args.debug_dir.empty();
+    try {
+      e.result = im::measure_repose_image_file(photo, options, keep ? &stages : nullptr);
+    } catch (const std::exception& error) {
+      e.reason = error.what();
+    }
+    if (!args.debug_dir.empty() && !stages.named().empty()) im::write_stages(stages, args.debug_dir, e.stem);
+    if (thumbnails) {
+      const cv::Mat small = im::stage_thumbnail(stages, 240);
+      if (!small.empty()) {
+        e.thumbnail = "thumbs/" + e.stem + ".png";
+        im::write_image_atomically(std::filesystem::path(args.out_dir) / e.thumbnail, small);
+      }
+    }
+    entries.push_back(std::move(e));
+  }
+
+  // Groups in the order they first appear; a failed image counts towards its group's failures.
+  std::vector<GroupSummary> groups;
+  std::map<std::string, std::size_t> group_index;
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    if (!entries[i].result) continue;
+    auto [it, added] = group_index.emplace(entries[i].group, groups.size());
+    if (added) groups.push_back({entries[i].group, {}, {}});
+    groups[it->second].members.push_back(i);
+  }
+  std::vector<double> all_angles;
+  for (auto& g : groups) {
+    std::vector<double> angles;
+    g.left_mean = g.right_mean = 0.0;
+    for (const std::size_t i : g.members) {
+      angles.push_back(entries[i].result->angle_deg());
+      g.left_mean += entries[i].result->left.angle_deg / static_cast<double>(g.members.size());
+      g.right_mean += entries[i].result->right.angle_deg / static_cast<double>(g.members.size());
+    }
+    g.angle = im::summarise(angles);
+    for (std::size_t k = 0; k < g.members.size(); ++k) entries[g.members[k]].outlier = g.angle.outlier[k];
+    all_angles.insert(all_angles.end(), angles.begin(), angles.end());
+  }
+  std::vector<const BatchEntry*> failed;
+  for (const auto& e : entries)
+    if (!e.result) failed.push_back(&e);
+
+  if (!args.out_dir.empty()) {
+    const std::filesystem::path out(args.out_dir);
+    write_file_atomically(out / "results.csv", batch_csv(entries));
+    write_file_atomically(out / "contact_sheet.html", batch_html(entries, groups));
+  }
+  const std::optional<im::SampleSummary> overall =
+      all_angles.empty() ? std::nullopt : std::optional<im::SampleSummary>(im::summarise(all_angles));
+
+  if (args.json) {
+    nlohmann::ordered_json j;
+    j["images"] = nlohmann::ordered_json::array();
+    for (const auto& e : entries) {
+      if (!e.result) continue;
+      auto image = to_json(e.file, *e.result);
+      image["group"] = e.group;
+      image["outlier"] = e.outlier;
+      if (!e.thumbnail.empty()) image["thumbnail"] = e.thumbnail;
+      j["images"].push_back(image);
+    }
+    j["mean_angle_deg"] = overall ? number_or_null(overall->mean) : nullptr;
+    j["sd_angle_deg"] = overall ? number_or_null(overall->sd) : nullptr;
+    j["groups"] = nlohmann::ordered_json::array();
+    for (const auto& g : groups) {
+      nlohmann::ordered_json gj;
+      gj["group"] = g.name;
+      gj["n"] = g.angle.n;
+      gj["mean_angle_deg"] = g.angle.mean;
+      gj["sd_angle_deg"] = number_or_null(g.angle.sd);
+      gj["sem_angle_deg"] = number_or_null(g.angle.sem);
+      gj["t_975"] = number_or_null(g.angle.t_975);
+      gj["ci95_low_deg"] = number_or_null(g.angle.ci95_low);
+      gj["ci95_high_deg"] = number_or_null(g.angle.ci95_high);
+      gj["median_angle_deg"] = g.angle.median;
+      gj["mad_scaled_deg"] = g.angle.mad_scaled;
+      gj["left_mean_deg"] = g.left_mean;
+      gj["right_mean_deg"] = g.right_mean;
+      gj["outliers"] = nlohmann::ordered_json::array();
+      for (std::size_t k = 0; k < g.members.size(); ++k)
+        if (g.angle.outlier[k]) gj["outliers"].push_back(entries[g.members[k]].file);
+      gj["mean_angle_without_outliers_deg"] = number_or_null(g.angle.mean_without_outliers);
+      std::size_t group_failed = 0;
+      for (const auto* e : failed) group_failed += e->group == g.name;
+      gj["failed"] = group_failed;
+      j["groups"].push_back(gj);
+    }
+    j["outlier_rule"] = outlier_rule;
+    j["failed"] = nlohmann::ordered_json::array();
+    for (const auto* e : failed) j["failed"].push_back({{"file", e->file}, {"group", e->group}, {"reason", e->reason}});
+    j["n_images"] = entries.size();
+    j["n_measured"] = entries.size() - failed.size();
+    j["n_failed"] = failed.size();
+    if (!args.out_dir.empty()) {
+      j["csv"] = (std::filesystem::path(args.out_dir) / "results.csv").string();
+      j["contact_sheet"] = (std::filesystem::path(args.out_dir) / "contact_sheet.html").string();
+    }
+    std::cout << j.dump(2) << '\n';
+  } else {
+    for (const auto& e : entries) {
+      std::cout << e.file << " [" << e.group << "]: ";
+      if (e.result)
+        std::cout << fixed(e.result->angle_deg(), 2) << " deg (left " << fixed(e.result->left.angle_deg, 2)
+                  << ", right " << fixed(e.result->right.angle_deg, 2) << ")" << (e.outlier ? "  OUTLIER" : "") << '\n';
+      else
+        std::cout << "NOT MEASURED: " << e.reason << '\n';
+    }
+    for (const auto& g : groups) {
+      std::cout << "group " << g.name << ": n " << g.angle.n << ", mean " << fixed(g.angle.mean, 2) << " deg, sd "
+                << number_text(g.angle.sd, 2) << " deg, 95% interval of the mean " << number_text(g.angle.ci95_low, 2)
+                << " to " << number_text(g.angle.ci95_high, 2) << " deg (Student t, " << g.angle.n - 1
+                << " dof); left " << fixed(g.left_mean, 2) << ", right " << fixed(g.right_mean, 2) << "; "
+                << g.angle.outliers() << " outlier(s)\n";
+    }
+    std::cout << "outliers: " << outlier_rule << '\n';
+    if (!args.out_dir.empty())
+      std::cout << "wrote " << (std::filesystem::path(args.out_dir) / "results.csv").string() << " and "
+                << (std::filesystem::path(args.out_dir) / "contact_sheet.html").string() << '\n';
+  }
+  if (!failed.empty()) {
+    std::string names;
+    for (const auto* e : failed) names += (names.empty() ? "" : ", ") + e->file;
+    throw std::runtime_error("calbench image: " + std::to_string(failed.size()) + " of " +
+                             std::to_string(entries.size()) + " images could not be measured: " + names);
+  }
 }
 
 void add(CLI::App& root) {
@@ -100,14 +421,38 @@ void add(CLI::App& root) {
   add_numeric(cmd, im::open_radius_spec, args.options.open_radius_px);
   add_numeric(cmd, im::min_area_spec, args.options.min_area_fraction);
   add_numeric(cmd, im::adaptive_contrast_spec, args.options.adaptive_contrast_gray);
+  cmd->add_option("--level", args.level,
+                  "on: find the base line and rotate a rolled photograph level before measuring (the roll is "
+                  "reported) | off: image rows are horizontal (default on)");
+  cmd->add_option("--toe-strays", args.toe_strays,
+                  "on: leave a stray lying on a toe (an excursion above the side's line starting in the lowest 40% "
+                  "of the band) out of that side's fit | off (default on)");
+  cmd->add_option("--group-by", args.group_by,
+                  "Batch: group the images by this regular expression on the file name (first capture group, "
+                  "else the whole match, names the group), e.g. '_(x|y)_'");
+  cmd->add_option("--out", args.out_dir,
+                  "Batch: write results.csv, contact_sheet.html and thumbs/ into DIR (each file whole or not at all)");
   cmd->add_flag("--json", args.json, "Write JSON instead of the report");
   cmd->callback([] {
     auto options = args.options;
     options.threshold = im::Threshold::parse(args.threshold, "--threshold");
     options.polarity = im::parse_polarity(args.polarity, "--polarity");
     options.illumination = im::parse_illumination(args.illumination, "--illumination");
+    if (args.level != "on" && args.level != "off")
+      throw InputError("--level '" + args.level + "': expected on or off");
+    options.level = args.level == "on";
+    if (args.toe_strays != "on" && args.toe_strays != "off")
+      throw InputError("--toe-strays '" + args.toe_strays + "': expected on or off");
+    options.cut_toe_strays = args.toe_strays == "on";
     if (!args.roi.empty()) options.roi = im::parse_roi(args.roi, "--roi");
     options.validate("calbench image");
+
+    bool any_folder = false;
+    const std::vector<std::string> photos = expand_photos(args.photos, any_folder);
+    if (any_folder || !args.group_by.empty() || !args.out_dir.empty()) {
+      run_batch(args, options, photos);
+      return;
+    }
 
     std::vector<im::ReposeImageResult> results;
     std::map<std::string, int> stems;
