@@ -33,6 +33,7 @@
 #include "bench/cli/command.hpp"
 #include "imaging/batch.hpp"
 #include "imaging/image_file.hpp"
+#include "imaging/lens.hpp"
 #include "imaging/repose_image.hpp"
 
 namespace calbench::cli {
@@ -43,7 +44,8 @@ namespace im = calbench::imaging;
 struct ImageArgs {
   std::vector<std::string> photos;
   std::string roi, debug_dir, threshold = "otsu", polarity = "auto", illumination = "polynomial";
-  std::string group_by, out_dir, level = "on", toe_strays = "on";
+  std::string group_by, out_dir, level = "on", toe_strays = "on", camera_file;
+  std::optional<im::CameraModel> camera;
   im::ReposeImageOptions options;
   bool json = false;
 };
@@ -74,7 +76,7 @@ void add_numeric(CLI::App* cmd, const im::ParameterSpec& spec, double& target) {
                       ", range " + short_number(spec.minimum) + " to " + short_number(spec.maximum) + "]");
 }
 
-nlohmann::ordered_json to_json(const std::string& file, const im::ReposeImageResult& r) {
+nlohmann::ordered_json to_json(const std::string& file, const im::ReposeImageResult& r, bool undistorted) {
   nlohmann::ordered_json j;
   j["file"] = file;
   j["left_deg"] = r.left.angle_deg;
@@ -102,7 +104,22 @@ nlohmann::ordered_json to_json(const std::string& file, const im::ReposeImageRes
   j["excluded_pieces"] = r.excluded_pieces;
   j["excluded_area_px"] = r.excluded_area_px;
   j["toe_stray_columns"] = r.toe_stray_columns;
+  j["undistorted"] = undistorted;
   return j;
+}
+
+// One photograph, undistorted first if a camera model is given (then decoded in full: the model
+// is for the full frame).
+im::ReposeImageResult measure_one(const std::string& photo, const im::ReposeImageOptions& options,
+                                  const std::optional<im::CameraModel>& camera, im::ReposeImageStages* stages) {
+  if (!camera) return im::measure_repose_image_file(photo, options, stages);
+  const std::string where = "'" + photo + "'";
+  return im::measure_repose_image(im::undistort_image(im::read_image(photo), *camera, where), options, where, stages);
+}
+
+nlohmann::ordered_json camera_json(const ImageArgs& args) {
+  return {{"file", args.camera_file}, {"rms_reprojection_px", args.camera->rms_px}, {"k1", args.camera->k1},
+          {"k2", args.camera->k2}};
 }
 
 // ---- batches --------------------------------------------------------------------------------
@@ -276,7 +293,7 @@ void run_batch(const ImageArgs& args, const im::ReposeImageOptions& options, con
     im::ReposeImageStages stages;
     const bool keep = thumbnails || !args.debug_dir.empty();
     try {
-      e.result = im::measure_repose_image_file(photo, options, keep ? &stages : nullptr);
+      e.result = measure_one(photo, options, args.camera, keep ? &stages : nullptr);
     } catch (const std::exception& error) {
       e.reason = error.what();
     }
@@ -330,7 +347,7 @@ void run_batch(const ImageArgs& args, const im::ReposeImageOptions& options, con
     j["images"] = nlohmann::ordered_json::array();
     for (const auto& e : entries) {
       if (!e.result) continue;
-      auto image = to_json(e.file, *e.result);
+      auto image = to_json(e.file, *e.result, args.camera.has_value());
       image["group"] = e.group;
       image["outlier"] = e.outlier;
       if (!e.thumbnail.empty()) image["thumbnail"] = e.thumbnail;
@@ -363,6 +380,7 @@ void run_batch(const ImageArgs& args, const im::ReposeImageOptions& options, con
       j["groups"].push_back(gj);
     }
     j["outlier_rule"] = outlier_rule;
+    if (args.camera) j["camera"] = camera_json(args);
     j["failed"] = nlohmann::ordered_json::array();
     for (const auto* e : failed) j["failed"].push_back({{"file", e->file}, {"group", e->group}, {"reason", e->reason}});
     j["n_images"] = entries.size();
@@ -402,12 +420,66 @@ void run_batch(const ImageArgs& args, const im::ReposeImageOptions& options, con
   }
 }
 
+// `calbench image calibrate BOARD... --pattern 9x6 --square-mm 20 --out camera.toml`.
+void add_calibrate(CLI::App& image) {
+  struct CalibrateArgs {
+    std::vector<std::string> photos;
+    std::string pattern = "9x6", out;
+    double square_mm = 0.0;
+    bool json = false;
+  };
+  static CalibrateArgs a;
+  auto* cmd = image.add_subcommand(
+      "calibrate", "Fit a camera model (lens distortion) to photographs of a checkerboard, for `calbench image --camera`");
+  cmd->add_option("PHOTO", a.photos, "Checkerboard photographs from the camera and lens setting of the pile photographs")
+      ->required();
+  cmd->add_option("--pattern", a.pattern, "Inner corners COLUMNSxROWS (default 9x6)");
+  cmd->add_option("--square-mm", a.square_mm, "Side of a square [mm]")->required();
+  cmd->add_option("--out", a.out, "Camera model file to write (TOML)")->required();
+  cmd->add_flag("--json", a.json, "Write JSON instead of the report");
+  cmd->callback([] {
+    const cv::Size pattern = im::parse_pattern(a.pattern, "--pattern");
+    if (!(a.square_mm > 0.0)) throw InputError("--square-mm " + short_number(a.square_mm) + ": expected a positive length");
+    std::vector<std::filesystem::path> paths(a.photos.begin(), a.photos.end());
+    std::vector<im::CalibrationView> views;
+    const im::CameraModel model = im::calibrate_camera(paths, pattern, a.square_mm, &views);
+    write_file_atomically(a.out, im::camera_model_toml(model));
+    if (a.json) {
+      nlohmann::ordered_json j;
+      j["camera"] = a.out;
+      j["rms_reprojection_px"] = model.rms_px;
+      j["views"] = model.views;
+      j["fx_px"] = model.fx;
+      j["fy_px"] = model.fy;
+      j["cx_px"] = model.cx;
+      j["cy_px"] = model.cy;
+      j["k1"] = model.k1;
+      j["k2"] = model.k2;
+      j["p1"] = model.p1;
+      j["p2"] = model.p2;
+      j["k3"] = model.k3;
+      j["not_found"] = nlohmann::ordered_json::array();
+      for (const auto& v : views)
+        if (!v.found) j["not_found"].push_back({{"file", v.file}, {"reason", v.reason}});
+      std::cout << j.dump(2) << '\n';
+      return;
+    }
+    for (const auto& v : views)
+      if (!v.found) std::cout << v.file << ": not used: " << v.reason << '\n';
+    std::cout << "camera model from " << model.views << " of " << views.size() << " photographs: RMS reprojection error "
+              << fixed(model.rms_px, 3) << " px; fx " << fixed(model.fx, 1) << ", fy " << fixed(model.fy, 1)
+              << ", cx " << fixed(model.cx, 1) << ", cy " << fixed(model.cy, 1) << " px; k1 " << fixed(model.k1, 4)
+              << ", k2 " << fixed(model.k2, 4) << ", p1 " << fixed(model.p1, 5) << ", p2 " << fixed(model.p2, 5)
+              << ", k3 " << fixed(model.k3, 4) << "\nwrote " << a.out << '\n';
+  });
+}
+
 void add(CLI::App& root) {
   static ImageArgs args;
   auto* cmd = root.add_subcommand(
       "image", "Measure the angle of repose of piles in photographs or rendered views (paper section 2.4.1)");
   cmd->add_option("PHOTO", args.photos, "Image files (PNG, JPEG, TIFF, ...), one pile each, base line horizontal")
-      ->required();
+      ;
   cmd->add_option("--roi", args.roi, "Region of interest x,y,w,h in pixels of each image (default: whole image)");
   cmd->add_option("--debug-dir", args.debug_dir,
                   "Write the stage images (a_preprocessed ... f_fit, paper Figure 6 a-f) of each image into DIR");
@@ -427,13 +499,19 @@ void add(CLI::App& root) {
   cmd->add_option("--toe-strays", args.toe_strays,
                   "on: leave a stray lying on a toe (an excursion above the side's line starting in the lowest 40% "
                   "of the band) out of that side's fit | off (default on)");
+  cmd->add_option("--camera", args.camera_file,
+                  "Camera model (TOML from `calbench image calibrate`): undistort each photograph before measuring");
   cmd->add_option("--group-by", args.group_by,
                   "Batch: group the images by this regular expression on the file name (first capture group, "
                   "else the whole match, names the group), e.g. '_(x|y)_'");
   cmd->add_option("--out", args.out_dir,
                   "Batch: write results.csv, contact_sheet.html and thumbs/ into DIR (each file whole or not at all)");
   cmd->add_flag("--json", args.json, "Write JSON instead of the report");
-  cmd->callback([] {
+  add_calibrate(*cmd);
+  cmd->callback([cmd] {
+    if (cmd->got_subcommand("calibrate")) return;
+    if (args.photos.empty()) throw InputError("calbench image: expected at least one PHOTO (an image file or a folder)");
+    if (!args.camera_file.empty()) args.camera = im::read_camera_model(args.camera_file);
     auto options = args.options;
     options.threshold = im::Threshold::parse(args.threshold, "--threshold");
     options.polarity = im::parse_polarity(args.polarity, "--polarity");
@@ -462,7 +540,7 @@ void add(CLI::App& root) {
       std::string stem = std::filesystem::path(photo).stem().string();
       if (const int seen = stems[stem]++; seen > 0) stem += "_" + std::to_string(seen + 1);
       try {
-        results.push_back(im::measure_repose_image_file(photo, options, keep));
+        results.push_back(measure_one(photo, options, args.camera, keep));
       } catch (const std::invalid_argument& e) {
         if (!keep || stages.named().empty()) throw;
         im::write_stages(stages, args.debug_dir, stem);
@@ -480,9 +558,10 @@ void add(CLI::App& root) {
     if (args.json) {
       nlohmann::ordered_json j;
       j["images"] = nlohmann::ordered_json::array();
-      for (std::size_t i = 0; i < results.size(); ++i) j["images"].push_back(to_json(args.photos[i], results[i]));
+      for (std::size_t i = 0; i < results.size(); ++i) j["images"].push_back(to_json(args.photos[i], results[i], args.camera.has_value()));
       j["mean_angle_deg"] = mean;
       j["sd_angle_deg"] = sd;
+      if (args.camera) j["camera"] = camera_json(args);
       std::cout << j.dump(2) << '\n';
       return;
     }
@@ -502,6 +581,9 @@ void add(CLI::App& root) {
       std::cout << "mean of " << results.size() << " images: " << fixed(mean, 2) << " deg, sd " << fixed(sd, 2)
                 << " deg\n";
     if (!args.debug_dir.empty()) std::cout << "stage images written to " << args.debug_dir << '\n';
+    if (args.camera)
+      std::cout << "undistorted with " << args.camera_file << " (RMS reprojection error " << fixed(args.camera->rms_px, 3)
+                << " px)\n";
   });
 }
 
