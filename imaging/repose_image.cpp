@@ -131,13 +131,13 @@ void draw_lines(cv::Mat& canvas, const ReposeImageResult& r, const Frame& frame)
 // Toe strays: a stalk lying on a side at its toe raises the profile above the side's line over a
 // stretch that starts at the toe. For each side, the profile points in the fitted x band are
 // taken from the toe towards the apex, and a reference line is fitted to the upper 60% of them
-// (which a stray at the toe does not reach); an excursion is a run of consecutive points above
-// that line;
-// one that begins in the lowest 40% of the band and rises more than
-// max(4 x 1.4826 x median |residual| of the upper part, 2% of the pile height) above it is a stray, and all its
-// points (and the points beyond it towards the toe, below the band) are marked. Rough surface bumps
-// stay within the threshold; a stalk is one to several stalk diameters, 5-25% of the height.
-// Returns the number of points newly marked.
+// (which a stray at the toe does not reach). An excursion is a run of consecutive points whose
+// residual from that line, smoothed over 15 points (so that a dip of the rough surface under the
+// stalk does not split it), is positive. One that begins in the lowest 40% of the band and rises
+// more than max(4 x 1.4826 x median |residual| of the upper part, 2% of the pile height) is a
+// stray: all its points, and the points beyond it towards the toe that lie above the line (its
+// foot, below the band), are marked. Rough surface bumps stay within the threshold; a stalk's
+// thickness is 5-25% of the pile's height. Returns the number of points newly marked.
 std::size_t mark_toe_strays(const std::vector<double>& x, const std::vector<double>& height, const ProfileFit& fit,
                             const SideBand& band, std::vector<char>& stray) {
   std::size_t marked = 0;
@@ -169,14 +169,23 @@ std::size_t mark_toe_strays(const std::vector<double>& x, const std::vector<doub
                      magnitude.end());
     const double sigma = 1.4826 * magnitude[magnitude.size() / 2];
     const double threshold = std::max(4.0 * sigma, 0.02 * fit.height);
+    // Runs are read on the residual smoothed over 15 points, so that a dip of the rough surface
+    // under the stalk does not end the stray early.
+    std::vector<double> smooth(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      const std::size_t from = k >= 7 ? k - 7 : 0, to = std::min(order.size(), k + 8);
+      double sum = 0.0;
+      for (std::size_t m = from; m < to; ++m) sum += residual[m];
+      smooth[k] = sum / static_cast<double>(to - from);
+    }
     for (std::size_t k = 0; k < order.size();) {
-      if (residual[k] <= 0.0) {
+      if (smooth[k] <= 0.0) {
         ++k;
         continue;
       }
       std::size_t end = k;
       double peak = 0.0;
-      while (end < order.size() && residual[end] > 0.0) peak = std::max(peak, residual[end++]);
+      while (end < order.size() && smooth[end] > 0.0) peak = std::max(peak, smooth[end++]);
       if (k <= lowest && peak > threshold) {
         for (std::size_t m = k; m < end; ++m) stray[order[m]] = 1, ++marked;
         // Towards the toe from the run, below the band: the stray's foot.
