@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
@@ -44,6 +45,33 @@ cv::Rect parse_roi(std::string_view text, std::string_view where) {
   if (p != end) throw fail("has text after the fourth value");
   if (values[0] < 0 || values[1] < 0 || values[2] <= 0 || values[3] <= 0) throw fail("is out of range");
   return {values[0], values[1], values[2], values[3]};
+}
+
+double parse_scale(double length_mm, std::string_view points, std::string_view where) {
+  const auto fail = [&](const std::string& why) {
+    return std::invalid_argument(std::string(where) + ": scale points '" + std::string(points) + "' " + why +
+                                 " (expected x1,y1,x2,y2 in pixels, two distinct points a known length apart)");
+  };
+  if (!(length_mm > 0.0) || !std::isfinite(length_mm))
+    throw std::invalid_argument(std::string(where) + ": scale length " + std::to_string(length_mm) +
+                                " mm: expected a positive length");
+  double v[4] = {0, 0, 0, 0};
+  const std::string text(points);
+  const char* p = text.c_str();
+  for (int i = 0; i < 4; ++i) {
+    char* next = nullptr;
+    v[i] = std::strtod(p, &next);
+    if (next == p || !std::isfinite(v[i])) throw fail("has a value that is not a number");
+    p = next;
+    if (i < 3) {
+      if (*p != ',') throw fail("does not have four comma-separated values");
+      ++p;
+    }
+  }
+  if (*p != '\0') throw fail("has text after the fourth value");
+  const double d = std::hypot(v[2] - v[0], v[3] - v[1]);
+  if (!(d > 0.0)) throw fail("are one point");
+  return length_mm / d;
 }
 
 std::vector<std::pair<std::string, cv::Mat>> ReposeImageStages::named() const {
@@ -245,6 +273,8 @@ ReposeImageResult measure_binary(const cv::Mat& binary, const SilhouetteOptions&
   r.height_px = fit.height;
   r.base_y_px = frame.origin.y + (silhouette.base_row + 1) / frame.scale_y;
   r.apex_x_px = fit.apex_x;
+  r.left_toe_x_px = -fit.left.line.intercept / fit.left.line.slope;
+  r.right_toe_x_px = -fit.right.line.intercept / fit.right.line.slope;
   r.apex_y_px = r.base_y_px - fit.height;
   r.base_strip = silhouette.base_strip;
   r.excluded_pieces = silhouette.excluded_pieces;

@@ -73,6 +73,11 @@ struct ReposeImageOptions {
 /// `where`, the text and what was expected.
 cv::Rect parse_roi(std::string_view text, std::string_view where);
 
+/// Millimetres per pixel from a length of `length_mm` between two points "x1,y1,x2,y2" (pixels of
+/// the image as measured, after any undistortion). Throws std::invalid_argument naming `where`, the
+/// text and what was expected for malformed text, a non-positive length or coincident points.
+double parse_scale(double length_mm, std::string_view points, std::string_view where);
+
 /// The images of stages (a)-(f), at the working scale; (a), (b), (f) are what the pipeline saw
 /// and drew, (c)-(e) are 8-bit masks or drawings on them. Stages after a failure stay empty.
 struct ReposeImageStages {
@@ -101,6 +106,9 @@ struct ReposeImageResult {
   double apex_x_px = 0.0, apex_y_px = 0.0;  ///< [px] top of the pile, original image coordinates
   double base_y_px = 0.0;                   ///< [px] row coordinate of the base line
   double height_px = 0.0;                   ///< [px] apex height above the base line
+  /// [px] where each fitted side line meets the base line (x of the original image); their
+  /// distance is the base width the fitted cone stands on.
+  double left_toe_x_px = 0.0, right_toe_x_px = 0.0;
   bool base_strip = false;                  ///< base line found as the top of a full-width strip
   Polarity polarity = Polarity::dark;       ///< the polarity used (resolved if `auto` was asked)
   double threshold_gray = 0.0;              ///< the global gray level of the binarisation

@@ -46,6 +46,8 @@ struct ImageArgs {
   std::string roi, debug_dir, threshold = "otsu", polarity = "auto", illumination = "polynomial";
   std::string group_by, out_dir, level = "on", toe_strays = "on", camera_file;
   std::optional<im::CameraModel> camera;
+  double scale_mm = 0.0, mm_per_px = 0.0;
+  std::string scale_points;
   im::ReposeImageOptions options;
   bool json = false;
 };
@@ -76,7 +78,8 @@ void add_numeric(CLI::App* cmd, const im::ParameterSpec& spec, double& target) {
                       ", range " + short_number(spec.minimum) + " to " + short_number(spec.maximum) + "]");
 }
 
-nlohmann::ordered_json to_json(const std::string& file, const im::ReposeImageResult& r, bool undistorted) {
+nlohmann::ordered_json to_json(const std::string& file, const im::ReposeImageResult& r, bool undistorted,
+                               double mm_per_px) {
   nlohmann::ordered_json j;
   j["file"] = file;
   j["left_deg"] = r.left.angle_deg;
@@ -92,6 +95,7 @@ nlohmann::ordered_json to_json(const std::string& file, const im::ReposeImageRes
   j["apex_y_px"] = r.apex_y_px;
   j["base_y_px"] = r.base_y_px;
   j["pile_height_px"] = r.height_px;
+  j["base_width_px"] = r.right_toe_x_px - r.left_toe_x_px;
   j["base_strip"] = r.base_strip;
   j["polarity"] = std::string(im::to_string(r.polarity));
   j["threshold_gray"] = r.threshold_gray;
@@ -105,6 +109,12 @@ nlohmann::ordered_json to_json(const std::string& file, const im::ReposeImageRes
   j["excluded_area_px"] = r.excluded_area_px;
   j["toe_stray_columns"] = r.toe_stray_columns;
   j["undistorted"] = undistorted;
+  if (mm_per_px > 0.0) {
+    j["mm_per_px"] = mm_per_px;
+    j["pile_height_mm"] = r.height_px * mm_per_px;
+    j["base_width_mm"] = (r.right_toe_x_px - r.left_toe_x_px) * mm_per_px;
+    j["base_radius_mm"] = 0.5 * (r.right_toe_x_px - r.left_toe_x_px) * mm_per_px;
+  }
   return j;
 }
 
@@ -347,7 +357,7 @@ void run_batch(const ImageArgs& args, const im::ReposeImageOptions& options, con
     j["images"] = nlohmann::ordered_json::array();
     for (const auto& e : entries) {
       if (!e.result) continue;
-      auto image = to_json(e.file, *e.result, args.camera.has_value());
+      auto image = to_json(e.file, *e.result, args.camera.has_value(), args.mm_per_px);
       image["group"] = e.group;
       image["outlier"] = e.outlier;
       if (!e.thumbnail.empty()) image["thumbnail"] = e.thumbnail;
@@ -501,6 +511,11 @@ void add(CLI::App& root) {
                   "of the band) out of that side's fit | off (default on)");
   cmd->add_option("--camera", args.camera_file,
                   "Camera model (TOML from `calbench image calibrate`): undistort each photograph before measuring");
+  cmd->add_option("--scale-mm", args.scale_mm,
+                  "Known length [mm] between the two --scale-points (a ruler or scale bar in the photograph): "
+                  "reports pile height and base radius in mm");
+  cmd->add_option("--scale-points", args.scale_points,
+                  "x1,y1,x2,y2: the ends of the --scale-mm length, in pixels of the photograph (after --camera)");
   cmd->add_option("--group-by", args.group_by,
                   "Batch: group the images by this regular expression on the file name (first capture group, "
                   "else the whole match, names the group), e.g. '_(x|y)_'");
@@ -512,6 +527,9 @@ void add(CLI::App& root) {
     if (cmd->got_subcommand("calibrate")) return;
     if (args.photos.empty()) throw InputError("calbench image: expected at least one PHOTO (an image file or a folder)");
     if (!args.camera_file.empty()) args.camera = im::read_camera_model(args.camera_file);
+    if ((args.scale_mm != 0.0) != !args.scale_points.empty())
+      throw InputError("--scale-mm and --scale-points go together (a known length and its two ends in the photograph)");
+    if (!args.scale_points.empty()) args.mm_per_px = im::parse_scale(args.scale_mm, args.scale_points, "--scale-points");
     auto options = args.options;
     options.threshold = im::Threshold::parse(args.threshold, "--threshold");
     options.polarity = im::parse_polarity(args.polarity, "--polarity");
@@ -558,7 +576,7 @@ void add(CLI::App& root) {
     if (args.json) {
       nlohmann::ordered_json j;
       j["images"] = nlohmann::ordered_json::array();
-      for (std::size_t i = 0; i < results.size(); ++i) j["images"].push_back(to_json(args.photos[i], results[i], args.camera.has_value()));
+      for (std::size_t i = 0; i < results.size(); ++i) j["images"].push_back(to_json(args.photos[i], results[i], args.camera.has_value(), args.mm_per_px));
       j["mean_angle_deg"] = mean;
       j["sd_angle_deg"] = sd;
       if (args.camera) j["camera"] = camera_json(args);
@@ -576,6 +594,13 @@ void add(CLI::App& root) {
                 << "  pile height " << fixed(r.height_px, 0) << " px, base line y = " << fixed(r.base_y_px, 0)
                 << " px, polarity " << im::to_string(r.polarity) << ", gray threshold " << fixed(r.threshold_gray, 0)
                 << "\n";
+      if (r.levelled) std::cout << "  levelled: the camera was rolled by " << fixed(r.roll_deg, 2) << " deg\n";
+      if (r.excluded_pieces > 0 || r.toe_stray_columns > 0)
+        std::cout << "  excluded: " << r.excluded_pieces << " object(s) on the plate, " << r.toe_stray_columns
+                  << " column(s) of a stray on a toe\n";
+      if (args.mm_per_px > 0.0)
+        std::cout << "  pile height " << fixed(r.height_px * args.mm_per_px, 1) << " mm, base radius "
+                  << fixed(0.5 * (r.right_toe_x_px - r.left_toe_x_px) * args.mm_per_px, 1) << " mm\n";
     }
     if (results.size() > 1)
       std::cout << "mean of " << results.size() << " images: " << fixed(mean, 2) << " deg, sd " << fixed(sd, 2)

@@ -79,3 +79,32 @@ TEST_CASE("calbench image exits with status 2 naming a bad file and prints no pa
   CHECK(std::filesystem::exists(stages / "good.c_binarised.png"));
   CHECK(!std::filesystem::exists(stages / "good.f_fit.png"));
 }
+
+TEST_CASE("calbench image with a scale bar reports pile height and base radius in millimetres", "[cli]") {
+  TemporaryFolder dir;
+  im::synthetic::PileImageSpec spec;  // smooth sides: the truth is the triangle with its rounded cap
+  spec.left_angle_deg = 30.0;
+  spec.right_angle_deg = 26.0;
+  const auto pile = im::synthetic::make_pile_image(spec);
+  const auto photo = dir.path / "scaled.png";
+  im::write_image_atomically(photo, pile.image);
+  // A 100 mm bar 300 px long (drawn nowhere: the points are what a user reads off the photograph).
+  const auto r = run_calbench("image " + photo.string() + " --scale-mm 100 --scale-points 100,760,400,760 --json");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const auto image = nlohmann::json::parse(r.out)["images"][0];
+  const double mm_per_px = 100.0 / 300.0;
+  CHECK(image["mm_per_px"].get<double>() == Approx(mm_per_px));
+  // The quadratic cap over the top 10% of the triangle peaks at 95% of its height.
+  const double height_mm = (1.0 - 0.5 * spec.apex_cap_fraction) * pile.apex_height_px * mm_per_px;
+  const double pi = 3.14159265358979323846;
+  const double width_mm = pile.apex_height_px * (1.0 / std::tan(30.0 * pi / 180) + 1.0 / std::tan(26.0 * pi / 180)) * mm_per_px;
+  CHECK(image["pile_height_mm"].get<double>() == Approx(height_mm).epsilon(0.005));
+  CHECK(image["base_radius_mm"].get<double>() == Approx(0.5 * width_mm).epsilon(0.005));
+  const auto half = run_calbench("image " + photo.string() + " --scale-mm 100");
+  CHECK(half.status == 2);
+  CHECK_THAT(half.err, Catch::Contains("--scale-points"));
+  const auto same = run_calbench("image " + photo.string() + " --scale-mm 100 --scale-points 5,5,5,5");
+  CHECK(same.status == 2);
+  CHECK_THAT(same.err, Catch::Contains("'5,5,5,5'"));
+}
