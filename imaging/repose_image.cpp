@@ -231,6 +231,61 @@ std::size_t mark_toe_strays(const std::vector<double>& x, const std::vector<doub
   return marked;
 }
 
+// The camera's elevation from the pile's bottom edge: y(x) = y_c + b sqrt(1 - ((x - x_c) / R)^2)
+// fitted by least squares in (y_c, b) over the columns within 0.9 R of the silhouette's centre,
+// R being half its widest extent (the base ellipse's major semi-axis); sin e = b / R. Then the
+// bias of the mean angle that elevation makes on a cone, and a warning beyond 0.5 deg.
+void estimate_elevation(const Silhouette& silhouette, const Frame& frame, ReposeImageResult& r) {
+  const cv::Mat& mask = silhouette.mask;
+  int x_min = mask.cols, x_max = -1;
+  std::vector<int> bottom(mask.cols, -1);
+  for (int y = silhouette.apex_row; y <= silhouette.base_row; ++y) {
+    const auto* row = mask.ptr<uchar>(y);
+    for (int x = 0; x < mask.cols; ++x)
+      if (row[x]) {
+        bottom[x] = y;
+        x_min = std::min(x_min, x);
+        x_max = std::max(x_max, x);
+      }
+  }
+  if (x_max - x_min < 20) return;
+  const double radius = 0.5 * (x_max - x_min + 1), centre = 0.5 * (x_min + x_max + 1);
+  double s1 = 0, s2 = 0, sy = 0, sq = 0, sqy = 0;
+  int n = 0;
+  for (int x = x_min; x <= x_max; ++x) {
+    const double u = (x + 0.5 - centre) / radius;
+    if (bottom[x] < 0 || std::fabs(u) > 0.9) continue;
+    const double q = std::sqrt(1.0 - u * u), y = bottom[x] + 1.0;
+    s1 += 1;
+    s2 += q;
+    sq += q * q;
+    sy += y;
+    sqy += q * y;
+    ++n;
+  }
+  if (n < 10) return;
+  const double det = s1 * sq - s2 * s2;
+  if (!(std::fabs(det) > 0.0)) return;
+  const double b = (s1 * sqy - s2 * sy) / det;  // working pixels; both axes share the scale
+  const double sin_e = std::clamp(b / radius, -1.0, 1.0);
+  r.view_elevation_deg = std::asin(sin_e) * 180.0 / 3.14159265358979323846;
+  (void)frame;
+  if (sin_e <= 0.0) return;
+  const double apparent = r.angle_deg() * 3.14159265358979323846 / 180.0;
+  const double cos_e2 = 1.0 - sin_e * sin_e;
+  const double truth = std::atan(std::sqrt((std::tan(apparent) * std::tan(apparent) + sin_e * sin_e) / cos_e2));
+  r.elevation_bias_deg = r.angle_deg() - truth * 180.0 / 3.14159265358979323846;
+  if (std::fabs(r.elevation_bias_deg) > elevation_warning_deg) {
+    char text[320];
+    std::snprintf(text, sizeof text,
+                  "the pile's base looks like an ellipse seen from %.1f deg above its plane, which makes the angle "
+                  "read %.2f deg low; photograph from the pile's mid-height (estimated from the bottom edge, "
+                  "orthographic cone)",
+                  r.view_elevation_deg, -r.elevation_bias_deg);
+    r.warnings.emplace_back(text);
+  }
+}
+
 // Stages (d)-(f) from a binary image at the working scale.
 ReposeImageResult measure_binary(const cv::Mat& binary, const SilhouetteOptions& silhouette_options,
                                  const SideBand& band, std::string_view where, const Frame& frame,
@@ -280,6 +335,7 @@ ReposeImageResult measure_binary(const cv::Mat& binary, const SilhouetteOptions&
   r.excluded_pieces = silhouette.excluded_pieces;
   r.excluded_area_px = cv::countNonZero(silhouette.excluded) / (frame.scale_x * frame.scale_y);
   r.working_scale = frame.scale_x;
+  if (!silhouette.base_strip) estimate_elevation(silhouette, frame, r);
   r.profile_x_px.clear();
   r.profile_height_px.clear();
   for (std::size_t i = 0; i < x.size(); ++i) {

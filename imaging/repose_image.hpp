@@ -98,6 +98,8 @@ cv::Mat stage_thumbnail(const ReposeImageStages& stages, int width_px);
 /// A roll below this is left uncorrected (0.05 deg moves an angle by at most 0.05 deg), so that a
 /// level photograph is measured without resampling.
 inline constexpr double level_deadband_deg = 0.05;
+/// An estimated elevation bias beyond this is warned of.
+inline constexpr double elevation_warning_deg = 0.5;
 
 struct ReposeImageResult {
   /// Each side's line: height above the base line [px] against column x [px] of the original
@@ -124,6 +126,13 @@ struct ReposeImageResult {
   int excluded_pieces = 0;      ///< parts of the object not taken as pile (objects standing on the plate)
   double excluded_area_px = 0;  ///< [px^2] their area, in pixels of the original image
   int toe_stray_columns = 0;    ///< profile columns left out as a stray lying on a toe (repose_image.cpp)
+  /// Camera elevation above the base plane, from the sag of the pile's bottom edge (a round base
+  /// seen from above is an ellipse of semi-axes R and R sin e; only without a plate, whose edge
+  /// hides it) [deg], and the bias that elevation puts on the mean angle, apparent minus true
+  /// (orthographic cone: tan t' = sqrt(tan^2 t cos^2 e - sin^2 e)) [deg]; 0 when not estimated.
+  double view_elevation_deg = 0.0;
+  double elevation_bias_deg = 0.0;
+  std::vector<std::string> warnings;  ///< e.g. an elevation bias beyond 0.5 deg
   /// The surface profile the sides were fitted to: per column holding pile, its centre x [px] and
   /// the height of the topmost pile pixel above the base line [px], in original pixels.
   std::vector<double> profile_x_px, profile_height_px;

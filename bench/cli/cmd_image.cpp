@@ -109,6 +109,9 @@ nlohmann::ordered_json to_json(const std::string& file, const im::ReposeImageRes
   j["excluded_area_px"] = r.excluded_area_px;
   j["toe_stray_columns"] = r.toe_stray_columns;
   j["undistorted"] = undistorted;
+  j["view_elevation_deg"] = r.view_elevation_deg;
+  j["elevation_bias_deg"] = r.elevation_bias_deg;
+  j["warnings"] = r.warnings;
   if (mm_per_px > 0.0) {
     j["mm_per_px"] = mm_per_px;
     j["pile_height_mm"] = r.height_px * mm_per_px;
@@ -308,6 +311,8 @@ void run_batch(const ImageArgs& args, const im::ReposeImageOptions& options, con
       e.reason = error.what();
     }
     if (!args.debug_dir.empty() && !stages.named().empty()) im::write_stages(stages, args.debug_dir, e.stem);
+    if (e.result)
+      for (const auto& w : e.result->warnings) std::cerr << "calbench: warning: " << photo << ": " << w << '\n';
     if (thumbnails) {
       const cv::Mat small = im::stage_thumbnail(stages, 240);
       if (!small.empty()) {
@@ -565,6 +570,7 @@ void add(CLI::App& root) {
         throw InputError(std::string(e.what()) + " (the stages so far are in " + args.debug_dir + ")");
       }
       if (keep) im::write_stages(stages, args.debug_dir, stem);
+      for (const auto& w : results.back().warnings) std::cerr << "calbench: warning: " << photo << ": " << w << '\n';
     }
 
     double mean = 0.0, sd = 0.0;

@@ -69,6 +69,24 @@ PileImage make_pile_image(const PileImageSpec& spec) {
   // Nothing of the pile lies below the base line except the base plate.
   coverage.rowRange(std::min(spec.height_px, static_cast<int>(std::ceil(base_y))), spec.height_px).setTo(0);
 
+  if (spec.view_elevation_deg > 0.0) {
+    if (spec.left_angle_deg != spec.right_angle_deg || spec.bump_radius_max_px > 0.0)
+      throw std::invalid_argument("make_pile_image: an elevated view needs a cone (equal angles, smooth sides)");
+    const double e = spec.view_elevation_deg * degree;
+    const double radius = std::min(apex_x - margin_x, width - margin_x - apex_x);
+    const double b = radius * std::sin(e), h = radius * tan_left * std::cos(e);
+    const double centre_y = base_y - b;
+    if (centre_y - h < margin_y) throw std::invalid_argument("make_pile_image: the elevated cone does not fit the frame");
+    // Tangent points seen from the apex (0, h) above the ellipse's centre: v0 = b^2 / h.
+    const double t_r = std::asin(b / h);
+    coverage.setTo(0);
+    std::vector<cv::Point> cone{fixed(apex_x, centre_y - h)};
+    for (int i = 0; i <= 256; ++i) {
+      const double t = t_r - i * (std::numbers::pi + 2.0 * t_r) / 256.0;  // right tangent, down round the bottom, left
+      cone.push_back(fixed(apex_x + radius * std::cos(t), centre_y - b * std::sin(t)));
+    }
+    cv::fillPoly(coverage, std::vector<std::vector<cv::Point>>{cone}, cv::Scalar(255), cv::LINE_AA, shift);
+  }
   if (spec.bump_radius_max_px > 0.0) {
     for (const double tangent : {tan_left, tan_right}) {
       const double length = cap_start / std::sin(std::atan(tangent));

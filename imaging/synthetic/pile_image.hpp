@@ -54,6 +54,11 @@ struct PileImageSpec {
   /// edge right of the pile's right toe, leaning into the frame, and the lifted cylinder's lower end
   /// hanging from the top edge above the apex with a gap of 4% of the pile's height.
   bool edge_objects = false;
+  /// [deg] camera elevation above the base plane (orthographic view of a right circular cone; 0:
+  /// from the side). Above 0 the silhouette is the cone's: the tangents from the apex to the base
+  /// ellipse (semi-axes R and R sin e) and the ellipse's lower arc, the ellipse's lowest point on
+  /// the base line; needs equal angles, no rough sides and no cap. The truth stays the cone's angle.
+  double view_elevation_deg = 0.0;
   /// [deg] camera roll: the finished scene (before blur, noise and JPEG) rotated counter-clockwise
   /// by this about the frame's centre, edges replicated; the angles against the base line stay the truth.
   double roll_deg = 0.0;

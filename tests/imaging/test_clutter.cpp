@@ -61,7 +61,7 @@ TEST_CASE("A tripod leg and the lifted cylinder entering the frame are not taken
   }
 }
 
-TEST_CASE("The toe-stray rule leaves clean photographs alone", "[unit]") {
+TEST_CASE("The toe-stray and elevation rules leave clean side views alone", "[unit]") {
   int seed = 60;
   for (const double angle : {18.0, 26.0, 34.0, 42.0})
     for (const bool light : {false, true}) {
@@ -70,5 +70,8 @@ TEST_CASE("The toe-stray rule leaves clean photographs alone", "[unit]") {
       INFO("angle " << angle << ", seed " << seed);
       const auto r = measure(spec);
       CHECK(r.toe_stray_columns == 0);
+      // Photographed from the side: no elevation read into the flat bottom edge, no warning.
+      if (!spec.base_plate_px) CHECK(std::fabs(r.view_elevation_deg) < 1.0);
+      CHECK(r.warnings.empty());
     }
 }

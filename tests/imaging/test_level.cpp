@@ -60,3 +60,28 @@ TEST_CASE("A camera rolled by 3 degrees either way gives the level view's angles
     }
   }
 }
+
+TEST_CASE("A camera above the base plane is recognised from the base's ellipse and its angle bias warned of",
+          "[physics]") {
+  for (const double elevation : {0.0, 4.0, 8.0, 12.0}) {
+    INFO("elevation " << elevation << " deg");
+    im::synthetic::PileImageSpec spec;
+    spec.left_angle_deg = spec.right_angle_deg = 27.0;
+    spec.apex_cap_fraction = 0.0;
+    spec.view_elevation_deg = elevation;
+    const auto r = im::measure_repose_image(im::synthetic::make_pile_image(spec).image, {}, "elevated");
+    // The closed form of an orthographic cone's silhouette: tan t' = sqrt(tan^2 t cos^2 e - sin^2 e).
+    const double e = elevation * 3.14159265358979323846 / 180.0, t = 27.0 * 3.14159265358979323846 / 180.0;
+    const double apparent =
+        std::atan(std::sqrt(std::tan(t) * std::tan(t) * std::cos(e) * std::cos(e) - std::sin(e) * std::sin(e))) * 180.0 /
+        3.14159265358979323846;
+    UNSCOPED_INFO("measured " << r.angle_deg() << ", closed form " << apparent << ", elevation found "
+                              << r.view_elevation_deg << ", bias " << r.elevation_bias_deg);
+    CHECK(r.view_elevation_deg == Approx(elevation).margin(0.5));
+    // Up to 8 deg the measured angle less the bias is the cone's. Higher, the base ellipse's arc,
+    // which turns vertical at its ends, rises into the fitted band (at 12 deg the ellipse's half
+    // height is 30% of the pile's) and steepens the fit beyond the closed form's silhouette.
+    if (elevation <= 8.0) CHECK(r.angle_deg() - r.elevation_bias_deg == Approx(27.0).margin(0.3));
+    CHECK(r.warnings.empty() == (27.0 - apparent <= im::elevation_warning_deg));
+  }
+}
