@@ -112,7 +112,7 @@ SampleSummary summarise(std::span<const double> values) {
   double kept = 0.0;
   std::size_t n_kept = 0;
   for (std::size_t i = 0; i < s.n; ++i) {
-    s.outlier[i] = s.n >= 3 && s.mad_scaled > 0.0 && deviations[i] > outlier_scaled_mads * s.mad_scaled;
+    s.outlier[i] = s.n >= outlier_min_n && s.mad_scaled > 0.0 && deviations[i] > outlier_scaled_mads * s.mad_scaled;
     if (!s.outlier[i]) {
       kept += values[i];
       ++n_kept;

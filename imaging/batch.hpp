@@ -7,8 +7,9 @@
 // the group's median, |x - median| > 3 * 1.4826 * median(|x - median|) (1.4826 makes the MAD a
 // consistent estimate of the standard deviation of a normal sample). The median and MAD are not
 // pulled by the outlier itself, unlike a rule in mean and standard deviation. A group with MAD = 0
-// (all values equal, or more than half of them) flags nothing, and a group of fewer than 3 values
-// flags nothing. Flagged values are reported, not removed: the summary's mean includes them, and
+// (all values equal, or more than half of them) flags nothing, and so does a group of fewer than
+// outlier_min_n values: with 3 or 4 the MAD is one or two small deviations and flags ordinary
+// scatter. Flagged values are reported, not removed: the summary's mean includes them, and
 // mean_without_outliers is given beside it.
 #include <cstddef>
 #include <span>
@@ -25,6 +26,7 @@ double student_t_quantile(double p, double dof);
 double student_t_cdf(double t, double dof);
 
 inline constexpr double outlier_scaled_mads = 3.0;
+inline constexpr std::size_t outlier_min_n = 7;
 inline constexpr double mad_to_sd = 1.482602218505602;  ///< 1 / Phi^-1(3/4)
 
 struct SampleSummary {

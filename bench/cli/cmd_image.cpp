@@ -215,7 +215,7 @@ std::string number_text(double v, int digits) { return std::isfinite(v) ? fixed(
 
 const char* const outlier_rule =
     "more than 3 scaled MADs from the group median: |angle - median| > 3 * 1.4826 * median(|angle - median|); "
-    "flagged, not removed";
+    "flagged, not removed; groups of fewer than 7 images flag nothing";
 
 std::string batch_csv(const std::vector<BatchEntry>& entries) {
   std::ostringstream csv;

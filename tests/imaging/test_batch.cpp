@@ -53,6 +53,9 @@ TEST_CASE("A group summary gives the t interval of the mean and flags a value be
   CHECK(flagged.outlier.back());
   CHECK(flagged.mean_without_outliers == Approx(26.5));
   CHECK(flagged.median == Approx(26.5));
+  // Fewer than 7 values: the MAD of so few flags ordinary scatter, so nothing is flagged.
+  const std::vector<double> few = {27.69, 27.70, 28.12, 27.71, 29.5};
+  CHECK(im::summarise(few).outliers() == 0);
   // One value: no spread, no interval, nothing flagged.
   const std::vector<double> one = {27.0};
   const auto single = im::summarise(one);
