@@ -58,7 +58,9 @@ struct ReposeImageOptions {
   double open_radius_px = open_radius_spec.default_value;
   double min_area_fraction = min_area_spec.default_value;
   /// Leave out of each side's fit the columns of a stray lying on its toe (see repose_image.cpp).
-  bool cut_toe_strays = true;
+  /// Off unless asked for: on the rough flank of a rendered pile of 700 coarse stalks it took the
+  /// lower half of the flank for a stray and fitted 67.0 deg instead of 42.1 deg (docs/imaging.md).
+  bool cut_toe_strays = false;
   SideBand band;
   /// Level a rolled camera: find the base line (find_base_line in silhouette.hpp) on a first
   /// binarisation and, if it is tilted by level_deadband_deg or more, rotate the working image by

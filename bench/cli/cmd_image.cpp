@@ -44,7 +44,7 @@ namespace im = calbench::imaging;
 struct ImageArgs {
   std::vector<std::string> photos;
   std::string roi, debug_dir, threshold = "otsu", polarity = "auto", illumination = "polynomial";
-  std::string group_by, out_dir, level = "on", toe_strays = "on", camera_file;
+  std::string group_by, out_dir, level = "on", toe_strays = "off", camera_file;
   std::optional<im::CameraModel> camera;
   double scale_mm = 0.0, mm_per_px = 0.0;
   std::string scale_points;
@@ -513,7 +513,7 @@ void add(CLI::App& root) {
                   "reported) | off: image rows are horizontal (default on)");
   cmd->add_option("--toe-strays", args.toe_strays,
                   "on: leave a stray lying on a toe (an excursion above the side's line starting in the lowest 40% "
-                  "of the band) out of that side's fit | off (default on)");
+                  "of the band) out of that side's fit | off (default off: the rule can take a rough flank for a stray)");
   cmd->add_option("--camera", args.camera_file,
                   "Camera model (TOML from `calbench image calibrate`): undistort each photograph before measuring");
   cmd->add_option("--scale-mm", args.scale_mm,

@@ -136,13 +136,15 @@ TEST_CASE("calbench run rolling --quick reports the slope, intercept and R^2 of 
   CHECK(std::filesystem::exists(out.path / "rolling_trials.csv"));
 }
 
-TEST_CASE("The default rolling test (medium stalk, 80 rolls) gives mu_r about 0.11 for the input 0.16", "[slow]") {
-  // Pinned from the default run (seed 1): slope 0.111 +- 0.004, intercept 0.294 +- 0.007,
+TEST_CASE("The rolling test (medium stalk, 80 rolls) braking at the spheres' radius gives mu_r about 0.11 for the "
+          "input 0.16",
+          "[slow]") {
+  // Pinned from the default run with rolling = "cdt" (seed 1): slope 0.111 +- 0.004, intercept 0.294 +- 0.007,
   // R^2 0.92; with the rotational energy slope 0.14 and intercept 0.05. The paper's E_k leaves
   // out about 30 % of the energy (the intercept), and the ring spheres' bumps lose energy at
   // every angle (the intercept that remains with the rotation included). Limits: 4 standard errors.
   TemporaryFolder out;
-  const auto r = run_calbench("run rolling --json --out \"" + out.path.string() + "\"");
+  const auto r = run_calbench("run rolling --json --set contact.rolling=cdt --out \"" + out.path.string() + "\"");
   INFO(r.err);
   REQUIRE(r.status == 0);
   const auto j = nlohmann::json::parse(r.out);
