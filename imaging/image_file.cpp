@@ -1,5 +1,7 @@
 #include "imaging/image_file.hpp"
 
+#include "common/atomic_file.hpp"
+
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
@@ -10,7 +12,6 @@
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
-#include <unistd.h>
 
 namespace calbench::imaging {
 
@@ -104,7 +105,6 @@ cv::Mat read_image_reduced(const std::filesystem::path& path, double longest_px,
 }
 
 void write_image_atomically(const std::filesystem::path& path, const cv::Mat& image) {
-  namespace fs = std::filesystem;
   std::vector<uchar> bytes;
   bool encoded = false;
   try {
@@ -113,27 +113,7 @@ void write_image_atomically(const std::filesystem::path& path, const cv::Mat& im
     throw std::invalid_argument("cannot encode '" + path.string() + "': " + e.what());
   }
   if (!encoded) throw std::invalid_argument("cannot encode '" + path.string() + "' in the format of its extension");
-  const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  std::string tmp_name = path.filename().string();
-  tmp_name.insert(tmp_name.begin(), '.');
-  tmp_name.append(".tmp").append(std::to_string(::getpid()));
-  const fs::path tmp = dir / tmp_name;
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    if (!out) {
-      fs::remove(tmp, ec);
-      throw std::runtime_error("cannot write '" + path.string() + "'");
-    }
-  }
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw std::runtime_error("cannot write '" + path.string() + "': " + ec.message());
-  }
+  common::write_file_atomically(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 }  // namespace calbench::imaging
