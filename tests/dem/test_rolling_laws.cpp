@@ -145,3 +145,27 @@ TEST_CASE("LIGGGHTS's cdt takes the elastic force at r* along the relative spin 
   CHECK(rolling_torques("rvd", twist, Vec3::Zero(), offset).on_clump.norm() ==
         Approx(mu_r * t.normal_force * 0.5 * radius).epsilon(1e-6));
 }
+
+TEST_CASE("A sphere rolling on a plane under liggghts_cdt decelerates as LIGGGHTS 3.8 computes it", "[physics]") {
+  // The same scene run by LIGGGHTS 3.8 (bench/peers/liggghts/in.roll, mu_r = 0.1): launched at
+  // 0.5 m/s without spin, the sphere slides into rolling, then rolls; LIGGGHTS printed 0.322192 m/s
+  // at 0.05 s and 0.147013 m/s at 0.30 s, a deceleration of 0.70076 m/s^2 (mu_r g / 1.4 = 0.70071).
+  // calbench gives both within 1e-4 of LIGGGHTS; checked at 5e-4. On a free sphere the laws differ by
+  // O(delta / r) ~ 1e-4 here, so this pins the magnitude against the peer, the twist case above the law.
+  material::PairParameters pair;
+  pair.restitution = 0.3;
+  pair.sliding_friction = 0.8;
+  pair.rolling_friction = 0.1;
+  Simulation sim(test::table(pair), test::law("hertz", "hertz_mindlin", "mindlin", "liggghts_cdt"));
+  sim.set_gravity(Vec3(0, 0, -g));
+  sim.add_wall(test::floor_plane());
+  sim.add_sphere(Vec3(-0.2, 0, radius), radius, 0, Vec3(0.5, 0, 0));
+  sim.set_time_step(1.578e-5);
+  sim.run(3169);
+  const double v1 = sim.spheres().velocity[0].x(), t1 = sim.time();
+  sim.run(15842);
+  const double v2 = sim.spheres().velocity[0].x(), t2 = sim.time();
+  INFO("calbench: v(0.05 s) " << v1 << ", v(0.30 s) " << v2);
+  CHECK(v1 == Approx(0.322192077345683).epsilon(5e-4));
+  CHECK((v1 - v2) / (t2 - t1) == Approx((0.322192077345683 - 0.14701269224683) / (0.29999358 - 0.05000682)).epsilon(5e-4));
+}
