@@ -32,6 +32,16 @@ struct Series {
   std::vector<double> cot, loss, loss_with_rotation;
 };
 
+// EDEM's standard law on a chain of equal spheres lying on the plane: each touches it below its
+// centre, at sqrt(x_k^2 + r^2) from the chain's centre of mass (x_k its offset along the axis), and
+// carries an equal share of the load; the mean of those distances is the arm the law brakes with.
+double chain_contact_arm(const dem::particle::StalkParticle& unit) {
+  const double sphere = unit.shape.radii.front();
+  double arm = 0.0;
+  for (const auto& c : unit.shape.centres) arm += std::hypot((c - unit.mass.centre).norm(), sphere);
+  return arm / static_cast<double>(unit.shape.centres.size());
+}
+
 Series roll_at(const lab::rolling::Settings& s, const std::vector<double>& angles_deg) {
   Series out;
   for (double a : angles_deg) {
@@ -86,9 +96,7 @@ TEST_CASE("Under EDEM's standard law the coarse chain is braked at its contacts'
   const auto series = roll_at(s, {20.0, 35.0, 50.0});
   const auto& unit = s.setup.unit;
   const double sphere = unit.shape.radii.front();
-  double arm = 0.0;
-  for (const auto& c : unit.shape.centres) arm += std::hypot((c - unit.mass.centre).norm(), sphere);
-  arm /= static_cast<double>(unit.shape.centres.size());
+  const double arm = chain_contact_arm(unit);
   REQUIRE(arm > 1.25 * sphere);  // 1.32 for the coarse chain: the laws differ measurably
   const auto expected = lab::rolling::predict_smooth_roller(unit.mass.mass, unit.mass.principal_moments(0), sphere,
                                                             0.1, arm);
@@ -126,12 +134,16 @@ TEST_CASE("calbench run rolling --quick reports the slope, intercept and R^2 of 
   CHECK(j["details"]["reached"] == 16);
   const auto& fit = j["details"]["fit"];
   CHECK(fit["r2"].get<double>() > 0.99);
-  // The coarse chain under EDEM's standard law (the config's): k = 0.69 and the contacts' mean
-  // distance from the centre R = 1.32 r (both derived in the physics tests above), so the slope is
-  // 0.69 x 0.16 x 1.32 = 0.146 and the intercept 0.31; with the rotational energy 0.16 x 1.32.
-  CHECK(fit["slope"].get<double>() == Approx(0.69 * 0.16 * 1.32).epsilon(0.05));
-  CHECK(fit["intercept"].get<double>() == Approx(0.31).epsilon(0.05));
-  CHECK(j["details"]["fit_with_rotation"]["slope"].get<double>() == Approx(0.16 * 1.32).epsilon(0.03));
+  // The coarse chain under EDEM's standard law (the config's): slope k mu_r R / r and intercept
+  // 1 - k from the chain's own mass, inertia and contact arm (k = 0.69, R = 1.32 r: 0.146 and 0.31);
+  // with the rotational energy mu_r R / r.
+  const auto unit = quick_settings({}).setup.unit;
+  const double sphere = unit.shape.radii.front(), arm = chain_contact_arm(unit);
+  const auto expected =
+      lab::rolling::predict_smooth_roller(unit.mass.mass, unit.mass.principal_moments(0), sphere, 0.16, arm);
+  CHECK(fit["slope"].get<double>() == Approx(expected.slope).epsilon(0.05));
+  CHECK(fit["intercept"].get<double>() == Approx(expected.intercept).epsilon(0.05));
+  CHECK(j["details"]["fit_with_rotation"]["slope"].get<double>() == Approx(0.16 * arm / sphere).epsilon(0.03));
   CHECK(j["mean"].get<double>() == Approx(fit["slope"].get<double>()).epsilon(0.01));
   CHECK(std::filesystem::exists(out.path / "rolling_trials.csv"));
 }
