@@ -22,26 +22,37 @@ std::string percent(double fraction) {
 
 }  // namespace
 
+// The binary image opened by a disc of `open_radius_px` (`cleaned`), its 8-connected components
+// (`labels`, `stats`, `n` with the background) and the largest one's label (0: none) and area.
+static int largest_component(const cv::Mat& binary, double open_radius_px, cv::Mat& cleaned, cv::Mat& labels,
+                             cv::Mat& stats, int& n, int& best_area) {
+  cleaned = binary != 0;
+  const int radius = static_cast<int>(std::lround(open_radius_px));
+  if (radius > 0)
+    cv::morphologyEx(cleaned, cleaned, cv::MORPH_OPEN,
+                     cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * radius + 1, 2 * radius + 1)));
+  cv::Mat centroids;
+  n = cv::connectedComponentsWithStats(cleaned, labels, stats, centroids, 8, CV_32S);
+  int best = 0;
+  best_area = 0;
+  for (int i = 1; i < n; ++i)
+    if (stats.at<int>(i, cv::CC_STAT_AREA) > best_area) {
+      best_area = stats.at<int>(i, cv::CC_STAT_AREA);
+      best = i;
+    }
+  return best;
+}
+
 Silhouette extract_silhouette(const cv::Mat& binary, const SilhouetteOptions& options, std::string_view where) {
   const std::string at(where);
   open_radius_spec.check(options.open_radius_px, at);
   min_area_spec.check(options.min_area_fraction, at);
   if (binary.empty() || binary.type() != CV_8UC1)
     throw std::invalid_argument(at + ": a silhouette must be a non-empty 8-bit single-channel image");
-  cv::Mat cleaned = binary != 0;
-  const int radius = static_cast<int>(std::lround(options.open_radius_px));
-  if (radius > 0)
-    cv::morphologyEx(cleaned, cleaned, cv::MORPH_OPEN,
-                     cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * radius + 1, 2 * radius + 1)));
+  cv::Mat cleaned, labels, stats;
+  int n = 0, best_area = 0;
+  const int best = largest_component(binary, options.open_radius_px, cleaned, labels, stats, n, best_area);
 
-  cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(cleaned, labels, stats, centroids, 8, CV_32S);
-  int best = 0, best_area = 0;
-  for (int i = 1; i < n; ++i)
-    if (stats.at<int>(i, cv::CC_STAT_AREA) > best_area) {
-      best_area = stats.at<int>(i, cv::CC_STAT_AREA);
-      best = i;
-    }
   const double frame = static_cast<double>(binary.total());
   if (best == 0)
     throw std::invalid_argument(at + ": no pile found (nothing was classified as pile; check --polarity and --threshold)");
@@ -137,19 +148,9 @@ Silhouette extract_silhouette(const cv::Mat& binary, const SilhouetteOptions& op
 BaseLine find_base_line(const cv::Mat& binary, const SilhouetteOptions& options) {
   BaseLine base;
   if (binary.empty() || binary.type() != CV_8UC1) return base;
-  cv::Mat cleaned = binary != 0;
-  const int radius = static_cast<int>(std::lround(options.open_radius_px));
-  if (radius > 0)
-    cv::morphologyEx(cleaned, cleaned, cv::MORPH_OPEN,
-                     cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * radius + 1, 2 * radius + 1)));
-  cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(cleaned, labels, stats, centroids, 8, CV_32S);
-  int best = 0, best_area = 0;
-  for (int i = 1; i < n; ++i)
-    if (stats.at<int>(i, cv::CC_STAT_AREA) > best_area) {
-      best_area = stats.at<int>(i, cv::CC_STAT_AREA);
-      best = i;
-    }
+  cv::Mat cleaned, labels, stats;
+  int n = 0, best_area = 0;
+  const int best = largest_component(binary, options.open_radius_px, cleaned, labels, stats, n, best_area);
   if (best == 0) return base;
   const cv::Rect box(stats.at<int>(best, cv::CC_STAT_LEFT), stats.at<int>(best, cv::CC_STAT_TOP),
                      stats.at<int>(best, cv::CC_STAT_WIDTH), stats.at<int>(best, cv::CC_STAT_HEIGHT));
