@@ -1,5 +1,7 @@
 #include "bench/lab/repose.hpp"
 
+#include "dem/clump/buried.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -13,6 +15,7 @@
 #include "bench/io/files.hpp"
 #include "bench/paper/paper_data.hpp"
 #include "bench/particle/stalk_template.hpp"
+#include "dem/clump/buried.hpp"
 #include "dem/contact/contact_law.hpp"
 #include "dem/integrate/time_step.hpp"
 #include "dem/particles/insertion.hpp"
@@ -67,16 +70,23 @@ StalkBody describe(const dem::clump::ClumpShape& shape, const dem::clump::MassPr
 /// with independent diameter and length factors each stalk is built anew.
 class StalkFactory {
  public:
-  StalkFactory(const dem::particle::StalkTemplate& t, const std::string& level_name)
-      : template_(t), level_(t.level(level_name)) {
+  /// `buried_margin` >= 0: leave out the spheres buried deeper than this fraction of the stalk's
+  /// smallest sphere radius (dem/clump/buried.hpp), keeping the whole union's mass properties;
+  /// negative keeps every sphere.
+  StalkFactory(const dem::particle::StalkTemplate& t, const std::string& level_name, double buried_margin)
+      : template_(t), level_(t.level(level_name)), buried_margin_(buried_margin) {
     const auto p = dem::particle::build_stalk(template_, level_, 1.0, 1.0);
-    unit_ = describe(p.shape, p.mass);
+    full_spheres_ = p.shape.radii.size();
+    smallest_radius_ = *std::min_element(p.shape.radii.begin(), p.shape.radii.end());
+    unit_ = describe(contact_shape(p.shape), p.mass);
   }
   const StalkBody& unit() const { return unit_; }
+  std::size_t full_spheres() const { return full_spheres_; }  ///< of the unit, buried ones included
+  double smallest_radius() const { return smallest_radius_; }  ///< [m] of the unit, buried ones included
   StalkBody make(double diameter_factor, double length_factor) const {
     if (diameter_factor != length_factor) {
       const auto p = dem::particle::build_stalk(template_, level_, diameter_factor, length_factor);
-      return describe(p.shape, p.mass);
+      return describe(contact_shape(p.shape), p.mass);
     }
     const double s = diameter_factor;
     StalkBody b = unit_;
@@ -94,8 +104,18 @@ class StalkFactory {
   }
 
  private:
+  // The spheres that take part in contacts. A uniform scale scales the geometry and the margin
+  // (a fraction of the smallest radius) alike, so the unit's buried set holds at every size.
+  dem::clump::ClumpShape contact_shape(const dem::clump::ClumpShape& shape) const {
+    if (buried_margin_ < 0.0) return shape;
+    const double smallest = *std::min_element(shape.radii.begin(), shape.radii.end());
+    return dem::clump::without(shape, dem::clump::buried_spheres(shape, buried_margin_ * smallest));
+  }
   const dem::particle::StalkTemplate& template_;
   const dem::particle::Level& level_;
+  double buried_margin_;
+  std::size_t full_spheres_ = 0;
+  double smallest_radius_ = 0.0;
   StalkBody unit_;
 };
 
@@ -212,6 +232,9 @@ Setup read_setup(const config::Table& c) {
                                 "most the template's max_factor " + std::to_string(law.max_factor) + ", got " +
                                 std::to_string(law.min_factor));
   s.count = integer_in(particles, "count", 1, 200000);
+  // Spheres buried in the stalk deeper than this fraction of its smallest radius never touch
+  // anything while overlaps stay below it (dem/clump/buried.hpp) and are left out of the contacts.
+  s.buried_margin = particles.number_in("buried_margin", -1.0, 10.0, s.buried_margin);
   const double youngs = particles.number_in("youngs_modulus", 1e4, 1e12);
 
   const auto paper = paper::load_paper_data();
@@ -326,6 +349,7 @@ SimulationOutcome load_outcome(const std::filesystem::path& folder, const std::s
     out.stalks_removed = repeat.at("stalks_removed").get<std::size_t>();
     out.chassis_stalks = repeat.at("chassis_stalks").get<std::size_t>();
     out.spheres_per_stalk_max = repeat.at("spheres_per_stalk").get<std::size_t>();
+    out.buried_per_stalk = repeat.value("buried_per_stalk", std::size_t{0});
     out.pile_spheres = repeat.at("pile_spheres").get<std::size_t>();
     out.chassis_spheres = repeat.at("chassis_spheres").get<std::size_t>();
     out.chassis_coverage = repeat.at("chassis_coverage").get<double>();
@@ -368,8 +392,9 @@ SimulationOutcome simulate(const Setup& setup, std::uint64_t seed, int threads,
   sim.add_wall(plate);
   const std::size_t tube = sim.add_wall(cylinder_container(setup, steel));
 
-  const StalkFactory factory(setup.stalk_template, setup.level);
+  const StalkFactory factory(setup.stalk_template, setup.level, setup.buried_margin);
   out.spheres_per_stalk_max = factory.unit().shape.radii.size();
+  out.buried_per_stalk = factory.full_spheres() - factory.unit().shape.radii.size();
   const auto& law_size = setup.stalk_template.size_law;
   std::mt19937_64 rng(seed);
 
@@ -416,8 +441,8 @@ SimulationOutcome simulate(const Setup& setup, std::uint64_t seed, int threads,
   out.chassis_coverage = footprint_area / (M_PI * chassis_radius * chassis_radius);
   out.chassis_top = fixed_clumps == 0 ? 0.0 : chassis_top_sum / static_cast<double>(fixed_clumps);
   // Time step: a fraction of the Rayleigh time of the smallest sphere any stalk can have.
-  const double smallest_radius = *std::min_element(factory.unit().shape.radii.begin(), factory.unit().shape.radii.end()) *
-                                 law_size.min_factor;
+  // (Buried spheres included: the step is the paper's rule over the particle as built.)
+  const double smallest_radius = factory.smallest_radius() * law_size.min_factor;
   out.rayleigh_time = dem::integrate::rayleigh_time(smallest_radius, setup.stalk.density, setup.stalk.shear_modulus(),
                                                     setup.stalk.poisson_ratio);
   out.time_step = setup.time_step_fraction * out.rayleigh_time;

@@ -43,6 +43,9 @@ struct Setup {
   dem::particle::StalkTemplate stalk_template;
   std::string level;
   int count = 0;
+  /// particles.buried_margin: spheres buried deeper than this fraction of the stalk's smallest
+  /// sphere radius are left out of the contacts (their mass stays); negative keeps all.
+  double buried_margin = 0.25;
   // apparatus
   double cylinder_diameter = 0.1, cylinder_height = 0.2, lift_speed = 0.05;
   std::string lifted_cylinder = "two_sided";  ///< "two_sided" exact shell | "mesh" of cylinder_sectors meshes
@@ -107,6 +110,7 @@ struct SimulationOutcome {
   /// [1] the size factors of the stalks the factory inserted, in insertion order.
   std::vector<double> diameter_factors, length_factors;
   std::size_t spheres_per_stalk_max = 0, pile_spheres = 0, chassis_spheres = 0;
+  std::size_t buried_per_stalk = 0;  ///< spheres of the full-size stalk left out of the contacts
   double chassis_coverage = 0.0;     ///< [1] fraction of the chassis disc covered by stalk footprints
   double chassis_top = 0.0;          ///< [m] mean height of the chassis stalks' tops (base of the pile)
   double time_step = 0.0, rayleigh_time = 0.0;  ///< [s]

@@ -298,6 +298,7 @@ LabResult run(const config::Table& config, RunContext& ctx) {
          {"stalks_in_pile", outcome.series.empty() ? 0 : outcome.series.back().stalks},
          {"pile_spheres", outcome.pile_spheres},
          {"spheres_per_stalk", outcome.spheres_per_stalk_max},
+         {"buried_per_stalk", outcome.buried_per_stalk},
          {"chassis_stalks", outcome.chassis_stalks},
          {"chassis_spheres", outcome.chassis_spheres},
          {"chassis_coverage", outcome.chassis_coverage},

@@ -22,6 +22,7 @@
 #include "dem/contact/normal/hertz.hpp"
 #include "dem/contact/normal/none.hpp"
 #include "dem/contact/rolling/cdt.hpp"
+#include "dem/contact/rolling/edem_element.hpp"
 #include "dem/contact/rolling/edem_standard.hpp"
 #include "dem/contact/rolling/epsd.hpp"
 #include "dem/contact/rolling/liggghts_cdt.hpp"
@@ -38,7 +39,7 @@ using DampingModel = std::variant<damping::HertzMindlinDamping, damping::NoneDam
 using TangentialModel = std::variant<tangential::MindlinTangential, tangential::NoneTangential>;
 using RollingModel = std::variant<rolling::ConstantDirectionalTorqueRolling, rolling::EpsdRolling,
                                   rolling::NoneRolling, rolling::EdemStandardRolling, rolling::RvdRolling,
-                                  rolling::LiggghtsCdtRolling>;
+                                  rolling::LiggghtsCdtRolling, rolling::EdemElementRolling>;
 using CohesionModel = std::variant<cohesion::NoneCohesion, cohesion::LinearCohesion, cohesion::JkrCohesion>;
 
 namespace detail {

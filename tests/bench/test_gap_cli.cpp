@@ -43,7 +43,7 @@ TEST_CASE("gap effects --json lists each effect's name, stage, parameter, neutra
   CHECK(found);
   const auto human = run_calbench("gap effects");
   CHECK(human.status == 0);
-  CHECK_THAT(human.out, Contains("rolling_model [contact]") && Contains("one of edem_standard epsd"));
+  CHECK_THAT(human.out, Contains("rolling_model [contact]") && Contains("one of edem_standard edem_element epsd"));
   // Every observable of the catalogue has a reader (bench/gap/observables.cpp): none is "not simulated".
   CHECK_THAT(run_calbench("gap observables").out, Contains("repose.pile_height [m]") && !Contains("not simulated"));
 }

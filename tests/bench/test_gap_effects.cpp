@@ -167,7 +167,7 @@ TEST_CASE("Effect values are checked against their parameter, errors naming effe
   CHECK_THROWS_WITH(gap::parse_effect_assignment("moisture_cohesion=5"),
                     Contains("moisture_cohesion") && Contains("[0, 0.015]") && Contains("got 5"));
   CHECK_THROWS_WITH(gap::parse_effect_assignment("moisture_cohesion=wet"), Contains("expected a number"));
-  CHECK_THROWS_WITH(gap::parse_effect_assignment("rolling_model=edem"), Contains("one of edem_standard, epsd"));
+  CHECK_THROWS_WITH(gap::parse_effect_assignment("rolling_model=edem"), Contains("one of edem_standard, edem_element, epsd"));
   CHECK_THROWS_WITH(gap::parse_effect_assignment("rolling_model"), Contains("NAME=VALUE"));
   const auto [effect, value] = gap::parse_effect_assignment("lift_speed=2");
   CHECK(effect->name == "lift_speed");

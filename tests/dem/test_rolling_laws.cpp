@@ -95,6 +95,7 @@ TEST_CASE("An axle rolling on a flat under EDEM's standard law is braked at its 
   CHECK(axle_deceleration("cdt", d) == Approx(sphere_radius_law).epsilon(0.02));
   CHECK(axle_deceleration("rvd", d) == Approx(sphere_radius_law).epsilon(0.02));
   CHECK(axle_deceleration("liggghts_cdt", d) == Approx(sphere_radius_law).epsilon(0.02));
+  CHECK(axle_deceleration("edem_element", d) == Approx(sphere_radius_law).epsilon(0.02));
 }
 
 TEST_CASE("EDEM's standard law brakes each body against its own spin, at its own contact point's distance",
@@ -115,6 +116,21 @@ TEST_CASE("EDEM's standard law brakes each body against its own spin, at its own
   CHECK(clump_arm > 2.5 * radius);
   const Vec3 expected_clump = -mu_r * t.normal_force * clump_arm * clump_spin.normalized();
   const Vec3 expected_sphere = -mu_r * t.normal_force * sphere_arm * sphere_spin.normalized();
+  CHECK((t.on_clump - expected_clump).norm() < 1e-6 * expected_clump.norm());
+  CHECK((t.on_sphere - expected_sphere).norm() < 1e-6 * expected_sphere.norm());
+}
+
+TEST_CASE("EDEM's law read per element brakes each body against its own spin at its sphere's contact arm",
+          "[physics]") {
+  const Vec3 offset = 1.98 * radius * Vec3(0.3, -0.5, 0.81).normalized();
+  const Vec3 clump_spin(4.0, -1.0, 2.0), sphere_spin(-3.0, 0.5, 7.0);
+  const auto t = rolling_torques("edem_element", clump_spin, sphere_spin, offset);
+  REQUIRE(t.normal_force > 0.0);
+  // Both spheres have radius r; the contact point is midway into the overlap, so each element's
+  // arm is r - delta/2 whatever the distance to the clump's centre.
+  const double arm = radius - 0.5 * (2.0 * radius - offset.norm());
+  const Vec3 expected_clump = -mu_r * t.normal_force * arm * clump_spin.normalized();
+  const Vec3 expected_sphere = -mu_r * t.normal_force * arm * sphere_spin.normalized();
   CHECK((t.on_clump - expected_clump).norm() < 1e-6 * expected_clump.norm());
   CHECK((t.on_sphere - expected_sphere).norm() < 1e-6 * expected_sphere.norm());
 }

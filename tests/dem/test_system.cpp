@@ -170,7 +170,7 @@ TEST_CASE("Contact models are chosen by name and unknown names list the register
   contact::select_model(l, "rolling", "epsd", {{"viscous_damping_ratio", 0.5}});
   CHECK(std::get<contact::rolling::EpsdRolling>(l.rolling).viscous_damping_ratio == 0.5);
   CHECK(l.describe() == "normal=hertz damping=hertz_mindlin tangential=mindlin rolling=epsd cohesion=none");
-  CHECK_THROWS_WITH(contact::select_model(l, "rolling", "cdtt"), Catch::Contains("registered: edem_standard, rvd, liggghts_cdt, cdt, epsd, none"));
+  CHECK_THROWS_WITH(contact::select_model(l, "rolling", "cdtt"), Catch::Contains("registered: edem_standard, edem_element, rvd, liggghts_cdt, cdt, epsd, none"));
   CHECK_THROWS_WITH(contact::select_model(l, "rollin", "cdt"), Catch::Contains("unknown contact axis 'rollin'"));
   CHECK_THROWS_WITH(contact::select_model(l, "rolling", "epsd", {{"viscous_damping_ratio", -1.0}}),
                     Catch::Contains("viscous_damping_ratio = -1"));
