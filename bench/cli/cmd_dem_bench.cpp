@@ -16,7 +16,11 @@ void add(CLI::App& root) {
   auto* bench = dem.add_subcommand("bench", "Time the benchmark case (settling in a 100 mm cylinder, then the settled bed)");
   static dem_bench::BenchmarkOptions options;
   static bool json = false;
-  bench->add_option("--n", options.particles, "Number of spheres (r = 2.5 mm)")->capture_default_str();
+  bench->add_option("--n", options.particles, "Number of bodies: spheres (r = 2.5 mm), or stalks with --clumps")
+      ->capture_default_str();
+  bench->add_option("--clumps", options.clumps,
+                    "Rigid cotton stalks of this level of particles/cotton_stalk.toml (coarse, medium, paper) "
+                    "instead of spheres, at the template's size law, in a 200 mm cylinder");
   bench->add_option("--threads", options.threads, "OpenMP threads")->capture_default_str();
   bench->add_option("--steps", options.steps, "Steps per timed phase")->capture_default_str();
   bench->add_option("--settle-time", options.settle_time,
@@ -31,6 +35,8 @@ void add(CLI::App& root) {
     const auto r = dem_bench::run_benchmark(options);
     auto phase = [](const dem_bench::PhaseResult& p) {
       return nlohmann::json{{"particle_steps_per_s", p.particle_steps_per_s},
+                            {"sphere_steps_per_s", p.sphere_steps_per_s},
+                            {"contact_updates_per_s", p.contact_updates_per_s},
                             {"steps", p.steps},
                             {"wall_seconds", p.wall_seconds},
                             {"cpu_seconds", p.cpu_seconds},
@@ -39,6 +45,8 @@ void add(CLI::App& root) {
     };
     if (json) {
       std::cout << nlohmann::json{{"particles", r.particles},
+                                  {"spheres", r.spheres},
+                                  {"clumps", r.clumps},
                                   {"threads", r.threads},
                                   {"time_step", r.time_step},
                                   {"settle", phase(r.settle)},
@@ -59,13 +67,19 @@ void add(CLI::App& root) {
                 << '\n';
       return;
     }
-    std::printf("calbench dem bench: %zu spheres, %d thread(s), dt = %.3g s\n", r.particles, r.threads, r.time_step);
-    std::printf("  settle: %zu steps in %.2f s (cpu %.2f s) = %.3g particle-steps/s (%zu neighbour builds)\n",
-                r.settle.steps, r.settle.wall_seconds, r.settle.cpu_seconds, r.settle.particle_steps_per_s,
-                r.settle.neighbour_builds);
-    std::printf("  bed:    %zu steps in %.2f s (cpu %.2f s) = %.3g particle-steps/s (%zu neighbour builds, Z = %.2f)\n",
-                r.bed.steps, r.bed.wall_seconds, r.bed.cpu_seconds, r.bed.particle_steps_per_s,
-                r.bed.neighbour_builds, r.bed.coordination_number);
+    if (r.clumps.empty())
+      std::printf("calbench dem bench: %zu spheres, %d thread(s), dt = %.3g s\n", r.particles, r.threads, r.time_step);
+    else
+      std::printf("calbench dem bench: %zu %s stalks of %zu contact spheres, %d thread(s), dt = %.3g s\n", r.particles,
+                  r.clumps.c_str(), r.spheres, r.threads, r.time_step);
+    auto line = [&](const char* name, const dem_bench::PhaseResult& p) {
+      std::printf("  %s %zu steps in %.2f s (cpu %.2f s) = %.3g body-steps/s, %.3g sphere-steps/s, %.3g contact "
+                  "updates/s (%zu neighbour builds, Z = %.2f)\n",
+                  name, p.steps, p.wall_seconds, p.cpu_seconds, p.particle_steps_per_s, p.sphere_steps_per_s,
+                  p.contact_updates_per_s, p.neighbour_builds, p.coordination_number);
+    };
+    line("settle:", r.settle);
+    line("bed:   ", r.bed);
     std::printf("  bed at rest after %.3f s simulated, height %.1f mm; peak RSS %.1f MB, of which the program "
                 "%.1f MB: %.0f bytes/particle\n",
                 r.settled_at, 1e3 * r.bed_height, r.peak_rss_bytes / 1e6, r.baseline_rss_bytes / 1e6,

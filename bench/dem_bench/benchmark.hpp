@@ -4,13 +4,18 @@
 // mu_s = 0.47, mu_r = 0.16 CDT) inserted at random in a 100 mm cylinder and settling under
 // gravity at 20% of the Rayleigh time. Two timed phases: `steps` steps of raining-in and settling
 // from the moment of insertion, and `steps` steps on the settled bed (the dense regime of a pile).
+// With `clumps` = a level of the cotton-stalk template (data/particles/cotton_stalk.toml: coarse,
+// medium, paper) the bodies are N rigid stalks of that level instead, at the template's size law
+// and random orientations, in a 200 mm cylinder, with the spheres buried in a stalk left out of
+// the contacts as in the repose test; the same two phases.
 #include <cstdint>
 #include <string>
 
 namespace calbench::dem_bench {
 
 struct BenchmarkOptions {
-  std::size_t particles = 5000;
+  std::size_t particles = 5000;  ///< bodies: spheres, or stalks with `clumps`
+  std::string clumps;            ///< "" spheres; else a stalk level name
   int threads = 1;
   std::size_t steps = 5000;       ///< per timed phase
   double settle_time = 0.0;       ///< [s] untimed settling between the phases; 0: until at rest
@@ -26,13 +31,17 @@ struct PhaseResult {
   std::size_t steps;
   double wall_seconds;
   double cpu_seconds;           ///< process CPU time (all threads): shows how much the machine's load took away
-  double particle_steps_per_s;  ///< from wall time
+  double particle_steps_per_s;  ///< bodies x steps / wall time
+  double sphere_steps_per_s;    ///< contact spheres x steps / wall time (= the above for spheres)
+  double contact_updates_per_s; ///< (pair + wall contacts at the phase's end) x steps / wall time
   std::size_t neighbour_builds;
   double coordination_number;  ///< at the end of the phase
 };
 
 struct BenchmarkResult {
   std::size_t particles;
+  std::size_t spheres;       ///< contact spheres (= particles for spheres)
+  std::string clumps;
   int threads;
   double time_step;          ///< [s]
   PhaseResult settle, bed;

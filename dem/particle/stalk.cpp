@@ -195,6 +195,24 @@ StalkParticle build_stalk(const StalkTemplate& stalk, const Level& level, double
   return p;
 }
 
+StalkParticle scaled(const StalkParticle& particle, double s) {
+  if (!(s > 0.0)) throw std::invalid_argument("stalk scale " + std::to_string(s) + ": expected > 0");
+  StalkParticle p = particle;
+  for (auto& c : p.shape.centres) c *= s;
+  for (auto& r : p.shape.radii) r *= s;
+  p.length *= s;
+  p.diameter *= s;
+  p.diameter_factor *= s;
+  p.length_factor *= s;
+  const double s3 = s * s * s, s5 = s3 * s * s;
+  p.mass.volume *= s3;
+  p.mass.mass *= s3;
+  p.mass.centre *= s;
+  p.mass.inertia *= s5;
+  p.mass.principal_moments *= s5;
+  return p;
+}
+
 SizeFactors draw_size(const SizeLaw& law, std::mt19937_64& rng) {
   if (!(law.min_factor > 0.0 && law.min_factor <= law.max_factor))
     fail("size law", "min_factor", law.min_factor, "in (0, max_factor]");

@@ -119,6 +119,11 @@ struct StalkParticle {
 StalkParticle build_stalk(const StalkTemplate& stalk, const Level& level, double diameter_factor = 1.0,
                           double length_factor = 1.0);
 
+/// `particle` (built at some factors) scaled by `s` in every length: what build_stalk gives at
+/// factors x s for both, without its cost (the counts stay, the shape scales exactly: lengths x s,
+/// volume and mass x s^3, inertia x s^5).
+StalkParticle scaled(const StalkParticle& particle, double s);
+
 /// Draws the size factors of one particle from the template's size law. Randomness is an
 /// argument: the same generator state gives the same particle.
 struct SizeFactors {

@@ -108,6 +108,16 @@ TEST_CASE("dem bench prints the JSON keys of the benchmark", "[cli]") {
   CHECK_THAT(r.output, Catch::Contains("\"peak_rss_bytes\""));
 }
 
+TEST_CASE("dem bench runs a bed of rigid stalks of a template level and names a wrong level", "[cli]") {
+  const auto r = run("dem bench --clumps coarse --n 20 --steps 20 --settle-time 0.005 --json");
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.output, Catch::Contains("\"clumps\": \"coarse\"") && Catch::Contains("\"spheres\": 80"));
+  CHECK(std::regex_search(r.output, std::regex("\"bed\": \\{[^}]*\"sphere_steps_per_s\": [0-9.e+]+")));
+  const auto bad = run("dem bench --clumps fine --n 20 --steps 5");
+  CHECK(bad.status != 0);
+  CHECK_THAT(bad.output, Catch::Contains("--clumps fine") && Catch::Contains("coarse"));
+}
+
 TEST_CASE("dem run reads an STL floor (ASCII and binary) and the spheres come to rest on it", "[cli]") {
   // A 0.2 m square of two triangles at z = 0, in mm as CAD files are, scaled by 1e-3.
   const std::string ascii =
