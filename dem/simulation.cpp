@@ -51,6 +51,7 @@ std::size_t Simulation::add_sphere(const Vec3& position, double radius, int mate
   for (auto& h : wall_history_) h.emplace_back();
   forces_valid_ = false;
   wall_candidates_valid_ = false;
+  active_valid_ = false;
   return i;
 }
 
@@ -65,6 +66,7 @@ std::size_t Simulation::add_clump(const clump::ClumpShape& shape, int material, 
 std::size_t Simulation::add_clump(const clump::ClumpShape& shape, const clump::MassProperties& properties, int material,
                                   const Vec3& position, const Quaternion& orientation, const Vec3& velocity,
                                   const Vec3& angular_velocity) {
+  sync_members();  // the others' constituents first: the new clump has no spheres yet
   const std::size_t c = clumps_.size();
   // Body axes are the principal axes; the user's orientation turns the shape frame.
   const Quaternion body_to_space = (orientation * Quaternion(properties.principal_axes)).normalized();
@@ -81,16 +83,20 @@ std::size_t Simulation::add_clump(const clump::ClumpShape& shape, const clump::M
   clumps_.first_sphere.push_back(static_cast<std::uint32_t>(spheres_.size()));
   clumps_.sphere_count.push_back(static_cast<std::uint32_t>(shape.radii.size()));
   const Mat3 to_body = properties.principal_axes.transpose();
+  double reach = 0.0;
   for (std::size_t k = 0; k < shape.radii.size(); ++k) {
     const Vec3 offset = to_body * (shape.centres[k] - properties.centre);
     spheres_.add(position + body_to_space * offset, velocity, angular_velocity, shape.radii[k], properties.mass,
                  properties.principal_moments.mean(), material, static_cast<int>(c), next_id_++);
     body_offset_.push_back(offset);
+    reach = std::max(reach, offset.norm());
     for (auto& h : wall_history_) h.emplace_back();
   }
-  update_clump_members();
+  clump_reach_.push_back(reach);
+  update_members_of(c);
   forces_valid_ = false;
   wall_candidates_valid_ = false;
+  active_valid_ = false;
   return c;
 }
 
@@ -168,7 +174,7 @@ void Simulation::advance(bool fuse_next) {
   auto& c = clumps_;
   const std::size_t n = s.size();
   const bool list_valid = neighbours_.valid(n);
-  bool moved = !list_valid;
+  bool moved = !list_valid || !active_valid_;
   if (drifted_) {
     moved = moved || drift_moved_;
   } else {
@@ -190,13 +196,17 @@ void Simulation::advance(bool fuse_next) {
         c.velocity[k] += half_dt * (c.force[k] / c.mass[k] + gravity_);
         c.body_angular_momentum[k] += half_dt * (c.orientation[k].conjugate() * c.torque[k]);
         drift_clump(k, dt);
-        update_members_of(k);
-        for (std::uint32_t m = c.first_sphere[k]; m < c.first_sphere[k] + c.sphere_count[k]; ++m)
-          moved = moved || (list_valid && neighbours_.moved_too_far(m, s.position[m]));
+        if (active_valid_) {
+          update_active_members_of(k);
+          moved = moved || clump_moved_too_far(k);
+        } else {
+          update_members_of(k);
+        }
       }
     }
   }
   drifted_ = false;
+  if (c.size() > 0) members_stale_ = true;
   for (auto& w : walls_) w.advance(time_, dt);
   time_ += dt;
   ++step_count_;
@@ -218,7 +228,7 @@ void Simulation::drift_clump(std::size_t k, double dt) {
   q.normalize();
 }
 
-void Simulation::update_members_of(std::size_t c) {
+void Simulation::update_members_of(std::size_t c) const {
   const Mat3 rotation = clumps_.orientation[c].toRotationMatrix();
   const Vec3 omega = clumps_.angular_velocity(c);
   for (std::uint32_t k = 0; k < clumps_.sphere_count[c]; ++k) {
@@ -230,12 +240,66 @@ void Simulation::update_members_of(std::size_t c) {
   }
 }
 
-void Simulation::update_clump_members() {
-  for (std::size_t c = 0; c < clumps_.size(); ++c) update_members_of(c);
+void Simulation::update_active_members_of(std::size_t c) {
+  // The same numbers as update_members_of, for the constituents that can touch something.
+  const Mat3 rotation = clumps_.orientation[c].toRotationMatrix();
+  const Vec3 omega = clumps_.angular_velocity(c);
+  for (std::uint32_t k = active_offsets_[c]; k < active_offsets_[c + 1]; ++k) {
+    const std::size_t s = active_members_[k];
+    const Vec3 arm = rotation * body_offset_[s];
+    spheres_.position[s] = clumps_.position[c] + arm;
+    spheres_.velocity[s] = clumps_.velocity[c] + omega.cross(arm);
+    spheres_.angular_velocity[s] = omega;
+  }
+}
+
+void Simulation::sync_members() const {
+  if (!members_stale_) return;
+  for (std::size_t c = 0; c < clumps_.size(); ++c)
+    if (!clumps_.fixed[c]) update_members_of(c);
+  members_stale_ = false;
+}
+
+bool Simulation::clump_moved_too_far(std::size_t c) const {
+  // For a unit quaternion |vec| = sin(theta/2), and |(R_now - R_build) p| <= 2 sin(theta/2) |p|.
+  const Quaternion turn = clump_orientation_at_build_[c].conjugate() * clumps_.orientation[c];
+  const double travel = (clumps_.position[c] - clump_position_at_build_[c]).norm() + 2.0 * turn.vec().norm() * clump_reach_[c];
+  return travel > 0.5 * skin_;
+}
+
+void Simulation::find_active_members() {
+  auto& s = spheres_;
+  const std::size_t n = s.size();
+  std::vector<char> active(n, 0);
+  const auto& offsets = neighbours_.offsets();
+  const auto& partners = neighbours_.neighbours();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (s.body[i] < 0 || wall_candidate_offsets_[i + 1] > wall_candidate_offsets_[i]) active[i] = 1;
+    if (offsets[i + 1] > offsets[i]) active[i] = 1;
+    for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k) active[partners[k]] = 1;
+  }
+  force_rows_.clear();
+  for (std::size_t i = 0; i < n; ++i)
+    if (active[i]) {
+      force_rows_.push_back(static_cast<std::uint32_t>(i));
+    } else {
+      // An inactive constituent gets no force until it is active again: none is left over.
+      s.force[i] = s.torque[i] = Vec3::Zero();
+    }
+  active_offsets_.assign(1, 0);
+  active_members_.clear();
+  for (std::size_t c = 0; c < clumps_.size(); ++c) {
+    for (std::uint32_t m = clumps_.first_sphere[c]; m < clumps_.first_sphere[c] + clumps_.sphere_count[c]; ++m)
+      if (active[m]) active_members_.push_back(m);
+    active_offsets_.push_back(static_cast<std::uint32_t>(active_members_.size()));
+  }
+  active_valid_ = true;
 }
 
 void Simulation::compute_forces() {
-  evaluate(!neighbours_.valid(spheres_.size()) || neighbours_.needs_rebuild(spheres_.position, threads_), 0.0);
+  sync_members();
+  evaluate(!neighbours_.valid(spheres_.size()) || !active_valid_ || neighbours_.needs_rebuild(spheres_.position, threads_),
+           0.0);
 }
 
 void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
@@ -247,9 +311,13 @@ void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
     // Renumbering pays off only once positions have mixed; every few builds is enough, and it
     // saves carrying the whole list's history through a permutation at every build.
     if (spatial_sorting_ && clumps_.size() == 0 && n > 1 && builds_since_sort_++ % 8 == 0) sort_spatially();
+    sync_members();
     neighbours_.build(s.position, s.radius, s.body, s.fixed, skin_, threads_,
                       bonds_.empty() ? nullptr : &bonds_.excluded_pairs(n));
     build_wall_candidates();
+    find_active_members();
+    clump_position_at_build_ = clumps_.position;
+    clump_orientation_at_build_ = clumps_.orientation;
   }
   const int team = team_size_for(n);
   buffers_.resize(team);
@@ -436,8 +504,12 @@ void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
     Vec3* const* const buffer_force = team_force.data();
     Vec3* const* const buffer_torque = team_torque.data();
     const std::pair<std::size_t, std::size_t>* const buffer_rows = written.data();
+    // Free spheres and the clumps' active constituents: the others have no contact and no wall.
+    const std::uint32_t* const rows = force_rows_.data();
+    const std::size_t row_count = force_rows_.size();
 #pragma omp for schedule(static) nowait
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t r = 0; r < row_count; ++r) {
+      const std::size_t i = rows[r];
       Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
       if (buffer_count == 1) {
         // One thread: its buffer is the whole sum (rows it did not write hold +0.0, and +0.0 + x
@@ -536,8 +608,9 @@ void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
 #pragma omp for schedule(static) nowait
     for (std::size_t c = 0; c < clumps.size(); ++c) {
       Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
-      for (std::uint32_t k = 0; k < clumps.sphere_count[c]; ++k) {
-        const std::size_t m = clumps.first_sphere[c] + k;
+      // Only active constituents carry a force (the others' +0.0 would change no bit of the sums).
+      for (std::uint32_t k = active_offsets_[c]; k < active_offsets_[c + 1]; ++k) {
+        const std::size_t m = active_members_[k];
         f += s.force[m];
         tq += s.torque[m] + (s.position[m] - clumps.position[c]).cross(s.force[m]);
       }
@@ -550,11 +623,10 @@ void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
           clumps.velocity[c] += half_dt * (f / clumps.mass[c] + gravity_);
           clumps.body_angular_momentum[c] += half_dt * (clumps.orientation[c].conjugate() * tq);
           drift_clump(c, dt);
-          update_members_of(c);
-          for (std::uint32_t m = clumps.first_sphere[c]; m < clumps.first_sphere[c] + clumps.sphere_count[c]; ++m)
-            next_moved = next_moved || neighbours_.moved_too_far(m, s.position[m]);
+          update_active_members_of(c);
+          next_moved = next_moved || clump_moved_too_far(c);
         } else {
-          update_members_of(c);
+          update_active_members_of(c);
         }
       }
     }
@@ -562,6 +634,7 @@ void Simulation::evaluate(bool moved, double half_dt, bool drift_next) {
   }
 
   for (std::size_t t = 0; t < team_size; ++t) buffers_[t].zeroed = true;
+  if (kick && clumps_.size() > 0) members_stale_ = true;  // clumps kicked (and drifted): see spheres()
   pair_contacts_ = wall_contacts_ = 0;
   for (std::size_t w = 0; w < wall_count; ++w) wall_force_[w] = wall_torque_[w] = Vec3::Zero();
   for (std::size_t t = 0; t < team_size; ++t) {
@@ -700,6 +773,7 @@ std::size_t Simulation::remove_outside(const Box& box) {
   std::vector<char> keep(n, 1);
   std::vector<char> keep_clump(clumps_.size(), 1);
   std::size_t removed = 0;
+  sync_members();
   for (std::size_t c = 0; c < clumps_.size(); ++c)
     if (!box.contains(clumps_.position[c])) {
       keep_clump[c] = 0;
@@ -713,6 +787,7 @@ std::size_t Simulation::remove_outside(const Box& box) {
   if (removed == 0) return 0;
   std::vector<long> clump_map(clumps_.size(), -1);
   ClumpStore kept;
+  std::vector<double> kept_reach;
   for (std::size_t c = 0; c < clumps_.size(); ++c) {
     if (!keep_clump[c]) continue;
     clump_map[c] = static_cast<long>(kept.size());
@@ -727,7 +802,10 @@ std::size_t Simulation::remove_outside(const Box& box) {
     kept.fixed.push_back(clumps_.fixed[c]);
     kept.first_sphere.push_back(clumps_.first_sphere[c]);
     kept.sphere_count.push_back(clumps_.sphere_count[c]);
+    kept_reach.push_back(clump_reach_[c]);
   }
+  clump_reach_ = std::move(kept_reach);
+  active_valid_ = false;
   const std::vector<long> map = spheres_.compact(keep);
   for (auto& b : spheres_.body) b = b >= 0 ? static_cast<int>(clump_map[b]) : -1;
   for (auto& first : kept.first_sphere) first = static_cast<std::uint32_t>(map[first]);
@@ -750,8 +828,9 @@ std::size_t Simulation::remove_outside(const Box& box) {
 }
 
 std::vector<std::uint8_t> Simulation::save_state() const {
+  sync_members();
   ByteWriter out;
-  out.put<std::uint32_t>(0x44454D33);  // "DEM3": fixed bodies and bonds
+  out.put<std::uint32_t>(0x44454D34);  // "DEM4": the clumps' poses at the last build
   out.put(time_);
   out.put(step_count_);
   out.put(next_id_);
@@ -801,12 +880,14 @@ std::vector<std::uint8_t> Simulation::save_state() const {
   out.put_vector(wall_candidates_);
   out.put_vector(wall_translation_at_build_);
   out.put(wall_candidates_valid_);
+  out.put_vector(clump_position_at_build_);
+  out.put_vector(clump_orientation_at_build_);
   return out.take();
 }
 
 void Simulation::load_state(const std::vector<std::uint8_t>& bytes) {
   ByteReader in(bytes);
-  if (in.get<std::uint32_t>() != 0x44454D33)
+  if (in.get<std::uint32_t>() != 0x44454D34)
     throw std::invalid_argument("checkpoint: not a calbench DEM state (or one written by an older version)");
   time_ = in.get<double>();
   step_count_ = in.get<std::uint64_t>();
@@ -861,7 +942,17 @@ void Simulation::load_state(const std::vector<std::uint8_t>& bytes) {
   wall_candidates_ = in.get_vector<WallCandidate>();
   wall_translation_at_build_ = in.get_vector<Vec3>();
   wall_candidates_valid_ = in.get<bool>();
+  clump_position_at_build_ = in.get_vector<Vec3>();
+  clump_orientation_at_build_ = in.get_vector<Quaternion>();
   if (!in.done()) throw std::invalid_argument("checkpoint: trailing bytes after the state");
+  members_stale_ = false;  // the state holds every constituent where its clump puts it
+  clump_reach_.assign(clumps_.size(), 0.0);
+  for (std::size_t k = 0; k < clumps_.size(); ++k)
+    for (std::uint32_t m = clumps_.first_sphere[k]; m < clumps_.first_sphere[k] + clumps_.sphere_count[k]; ++m)
+      clump_reach_[k] = std::max(clump_reach_[k], body_offset_[m].norm());
+  active_valid_ = false;
+  if (neighbours_.valid(s.size()) && wall_candidates_valid_ && clump_position_at_build_.size() == clumps_.size())
+    find_active_members();
 }
 
 }  // namespace calbench::dem

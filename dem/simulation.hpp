@@ -104,8 +104,19 @@ class Simulation {
   double time() const { return time_; }
   std::uint64_t step_count() const { return step_count_; }
   double time_step() const { return time_step_; }
-  const particles::SphereStore& spheres() const { return spheres_; }
-  particles::SphereStore& spheres() { return spheres_; }
+  /// The spheres, clump constituents at their clump's current pose. Between neighbour-list builds
+  /// only the constituents that can touch something (listed in a pair or near a wall) are moved
+  /// each step; the others are brought up to date here, on demand.
+  const particles::SphereStore& spheres() const {
+    sync_members();
+    return spheres_;
+  }
+  particles::SphereStore& spheres() {
+    sync_members();
+    return spheres_;
+  }
+  /// Clump constituents moved every step (they can touch something before the next build), of all.
+  std::size_t active_member_count() const { return active_members_.size(); }
   const ClumpStore& clumps() const { return clumps_; }
   ClumpStore& clumps() { return clumps_; }
   const std::vector<walls::Wall>& walls() const { return walls_; }
@@ -144,8 +155,16 @@ class Simulation {
   /// step's first half kick and drift after it (drifted_, drift_moved_ tell the next step).
   void evaluate(bool moved, double half_dt, bool drift_next = false);
   void drift_clump(std::size_t c, double dt);
-  void update_members_of(std::size_t c);
-  void update_clump_members();
+  void update_members_of(std::size_t c) const;
+  void update_active_members_of(std::size_t c);
+  /// Brings every constituent of a moving clump to its clump's pose (see spheres()).
+  void sync_members() const;
+  /// Whether some constituent of clump c may have moved more than half the skin since the last
+  /// build: |dx| + 2 sin(theta/2) rho, with theta the turn since the build and rho the clump's
+  /// farthest constituent centre, bounds every constituent's travel.
+  bool clump_moved_too_far(std::size_t c) const;
+  /// After a build: which constituents are listed in a pair or near a wall, and the clumps' poses.
+  void find_active_members();
   int team_size_for(std::size_t spheres) const;
   bool walls_moved_beyond_skin() const;
   void sort_spatially();
@@ -154,9 +173,19 @@ class Simulation {
 
   material::PairTable table_;
   contact::ContactLaw law_;
-  particles::SphereStore spheres_;
+  // Mutable: the constituents not moved every step are brought up to date by const readers.
+  mutable particles::SphereStore spheres_;
+  mutable bool members_stale_ = false;  // some constituent is behind its clump's pose
   ClumpStore clumps_;
   std::vector<Vec3> body_offset_;  // per sphere, in its clump's body axes (zero when free)
+  std::vector<double> clump_reach_;  // per clump: the largest |body_offset_| of its constituents
+  // Between builds only the active constituents (listed in a pair or with a wall candidate) are
+  // moved, summed and given forces: CSR by clump, and the spheres the force pass visits (free
+  // spheres and active constituents, ascending). Poses at the build bound the clumps' travel.
+  std::vector<std::uint32_t> active_offsets_{0}, active_members_, force_rows_;
+  std::vector<Vec3> clump_position_at_build_;
+  std::vector<Quaternion> clump_orientation_at_build_;
+  bool active_valid_ = false;  // the above match the current spheres, list and wall candidates
   std::vector<walls::Wall> walls_;
   std::vector<std::vector<contact::ContactHistory>> wall_history_;  // [wall][sphere]
   neighbour::VerletList neighbours_;

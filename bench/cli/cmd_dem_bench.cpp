@@ -47,6 +47,7 @@ void add(CLI::App& root) {
       std::cout << nlohmann::json{{"particles", r.particles},
                                   {"spheres", r.spheres},
                                   {"clumps", r.clumps},
+                                  {"active_constituents", r.active_constituents},
                                   {"threads", r.threads},
                                   {"time_step", r.time_step},
                                   {"settle", phase(r.settle)},
@@ -70,8 +71,9 @@ void add(CLI::App& root) {
     if (r.clumps.empty())
       std::printf("calbench dem bench: %zu spheres, %d thread(s), dt = %.3g s\n", r.particles, r.threads, r.time_step);
     else
-      std::printf("calbench dem bench: %zu %s stalks of %zu contact spheres, %d thread(s), dt = %.3g s\n", r.particles,
-                  r.clumps.c_str(), r.spheres, r.threads, r.time_step);
+      std::printf("calbench dem bench: %zu %s stalks of %zu contact spheres (%zu moved every step at the end), "
+                  "%d thread(s), dt = %.3g s\n",
+                  r.particles, r.clumps.c_str(), r.spheres, r.active_constituents, r.threads, r.time_step);
     auto line = [&](const char* name, const dem_bench::PhaseResult& p) {
       std::printf("  %s %zu steps in %.2f s (cpu %.2f s) = %.3g body-steps/s, %.3g sphere-steps/s, %.3g contact "
                   "updates/s (%zu neighbour builds, Z = %.2f)\n",

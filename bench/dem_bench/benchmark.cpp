@@ -187,6 +187,7 @@ BenchmarkResult run_benchmark(const BenchmarkOptions& options) {
   for (std::size_t i = 0; i < sim.spheres().size(); ++i)
     result.bed_height = std::max(result.bed_height, sim.spheres().position[i].z() + sim.spheres().radius[i]);
   result.bed = timed(options.steps);
+  result.active_constituents = sim.active_member_count();
   result.peak_rss_bytes = peak_rss_bytes();  // before the state's copy below
   result.baseline_rss_bytes = baseline_rss;
   result.state_hash = 0xcbf29ce484222325ULL;

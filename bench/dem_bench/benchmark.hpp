@@ -41,6 +41,7 @@ struct PhaseResult {
 struct BenchmarkResult {
   std::size_t particles;
   std::size_t spheres;       ///< contact spheres (= particles for spheres)
+  std::size_t active_constituents;  ///< clump spheres moved every step at the end (near a neighbour or wall)
   std::string clumps;
   int threads;
   double time_step;          ///< [s]

@@ -213,7 +213,7 @@ TEST_CASE("The plan moves numbers half and fully towards the farther end (in log
   const auto drop = values("drop_height");
   REQUIRE(drop.size() == 2);
   CHECK(drop[0].rfind("half:1.414213562373", 0) == 0);  // sqrt 2, between the signature probes 2^(1/3) and 2
-  CHECK(values("rolling_model") == std::vector<std::string>{"choice:\"epsd\""});
+  CHECK(values("rolling_model") == std::vector<std::string>{"choice:\"edem_element\"", "choice:\"epsd\""});
   CHECK(values("image_threshold").size() == 6);
   // At --quick the density test's stalks are 'medium': one step finer is 'paper', two is none.
   CHECK(values("shape_level") == std::vector<std::string>{"half:1.0"});
