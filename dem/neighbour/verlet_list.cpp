@@ -59,16 +59,23 @@ struct CellGrid {
   }
   long index(long ix, long iy, long iz) const { return (iz * ny + iy) * nx + ix; }
 
-  /// Calls f(slot) for every sphere in the 27 cells around p.
+  /// Calls f(slot) for every sphere in the 27 cells around p whose index is at least `first`.
+  /// The counting sort keeps each cell's slots in index order, so the lower ones are skipped by a
+  /// binary search per cell instead of being visited: a clump's sphere skips its own clump-mates
+  /// (contiguous indices) and everything below it, which for a stalk of hundreds of 1-2 mm spheres
+  /// in cells of 4 mm is most of what the 27 cells hold.
   template <class F>
-  void for_each_near(const Vec3& p, F&& f) const {
+  void for_each_near(const Vec3& p, std::uint32_t first, F&& f) const {
     const long cx = coordinate(p, 0), cy = coordinate(p, 1), cz = coordinate(p, 2);
     const long x0 = std::max(cx - 1, 0L), x1 = std::min(cx + 1, nx - 1);
+    const auto below = [first](const Slot& s) { return s.index < first; };
     for (long iz = std::max(cz - 1, 0L); iz <= std::min(cz + 1, nz - 1); ++iz)
-      for (long iy = std::max(cy - 1, 0L); iy <= std::min(cy + 1, ny - 1); ++iy) {
-        const std::uint32_t end = cell_start[index(x1, iy, iz) + 1];
-        for (std::uint32_t k = cell_start[index(x0, iy, iz)]; k < end; ++k) f(slots[k]);
-      }
+      for (long iy = std::max(cy - 1, 0L); iy <= std::min(cy + 1, ny - 1); ++iy)
+        for (long ix = x0; ix <= x1; ++ix) {
+          const auto begin = slots.begin() + cell_start[index(ix, iy, iz)];
+          const auto end = slots.begin() + cell_start[index(ix, iy, iz) + 1];
+          for (auto k = std::partition_point(begin, end, below); k != end; ++k) f(*k);
+        }
   }
 };
 
@@ -99,6 +106,11 @@ void VerletList::build(const std::vector<Vec3>& position, const std::vector<doub
     // when there are any.
     const bool any_special = excluded != nullptr || std::any_of(body.begin(), body.end(), [](int b) { return b >= 0; }) ||
                              std::any_of(fixed.begin(), fixed.end(), [](char f) { return f != 0; });
+    // Past the end of each sphere's run of clump-mates (a clump's spheres have contiguous indices):
+    // the half list's partners j > i that are not of i's clump start there.
+    std::vector<std::uint32_t> run_end(n);
+    for (std::size_t i = n; i-- > 0;)
+      run_end[i] = static_cast<std::uint32_t>(i + 1 < n && body[i] >= 0 && body[i + 1] == body[i] ? run_end[i + 1] : i + 1);
 #pragma omp parallel num_threads(team)
     {
       const std::size_t t = static_cast<std::size_t>(omp_get_thread_num()), parts = local.size();
@@ -108,9 +120,8 @@ void VerletList::build(const std::vector<Vec3>& position, const std::vector<doub
         const Vec3 xi = position[i];
         const double ri = radius[i];
         const std::size_t row_start = rows.size();
-        grid.for_each_near(xi, [&](const CellGrid::Slot& slot) {
+        grid.for_each_near(xi, run_end[i], [&](const CellGrid::Slot& slot) {
           const std::uint32_t j = slot.index;
-          if (j <= i) return;
           const double reach = ri + slot.radius + skin;
           if (!((xi - slot.position).squaredNorm() < reach * reach)) return;
           if (any_special && ((body[i] >= 0 && body[i] == body[j]) || (fixed[i] && fixed[j]) ||
