@@ -1,6 +1,7 @@
 // `calbench dem bench`: the DEM speed benchmark case (bench/dem_bench/), printing
 // particle-steps per second of its two timed phases from one run.
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 
 #include <nlohmann/json.hpp>
@@ -49,6 +50,8 @@ void add(CLI::App& root) {
                                   {"clumps", r.clumps},
                                   {"active_constituents", r.active_constituents},
                                   {"threads", r.threads},
+                                  // How OpenMP threads wait (calbench sets PASSIVE unless told otherwise, main.cpp).
+                                  {"omp_wait_policy", std::getenv("OMP_WAIT_POLICY") ? std::getenv("OMP_WAIT_POLICY") : ""},
                                   {"time_step", r.time_step},
                                   {"settle", phase(r.settle)},
                                   {"bed", phase(r.bed)},

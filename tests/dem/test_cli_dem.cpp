@@ -6,6 +6,7 @@
 
 #include "tests/support/run_command.hpp"
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -106,6 +107,20 @@ TEST_CASE("dem bench prints the JSON keys of the benchmark", "[cli]") {
   CHECK(std::regex_search(r.output, std::regex("\"settle\": \\{[^}]*\"particle_steps_per_s\": [0-9.e+]+")));
   CHECK(std::regex_search(r.output, std::regex("\"bed\": \\{[^}]*\"particle_steps_per_s\": [0-9.e+]+")));
   CHECK_THAT(r.output, Catch::Contains("\"peak_rss_bytes\""));
+}
+
+TEST_CASE("OpenMP threads wait passively unless the user chose how they wait", "[cli]") {
+  // Spinning waits cost a 2-thread pile ten times its CPU on a shared machine (docs/performance.md).
+  unsetenv("OMP_WAIT_POLICY");
+  unsetenv("GOMP_SPINCOUNT");
+  const auto passive = run("dem bench --n 20 --steps 5 --settle-time 0.001 --json");
+  REQUIRE(passive.status == 0);
+  CHECK_THAT(passive.output, Catch::Contains("\"omp_wait_policy\": \"PASSIVE\""));
+  setenv("OMP_WAIT_POLICY", "ACTIVE", 1);
+  const auto active = run("dem bench --n 20 --steps 5 --settle-time 0.001 --json");
+  unsetenv("OMP_WAIT_POLICY");
+  REQUIRE(active.status == 0);
+  CHECK_THAT(active.output, Catch::Contains("\"omp_wait_policy\": \"ACTIVE\""));
 }
 
 TEST_CASE("dem bench runs a bed of rigid stalks of a template level and names a wrong level", "[cli]") {
