@@ -3,14 +3,17 @@
 #include "dem/clump/buried.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
+#include <iomanip>
 #include <limits>
 #include <map>
 #include <numeric>
 #include <random>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
 
 #include "bench/io/files.hpp"
 #include "bench/paper/paper_data.hpp"
@@ -107,9 +110,7 @@ class StalkFactory {
   // The spheres that take part in contacts. A uniform scale scales the geometry and the margin
   // (a fraction of the smallest radius) alike, so the unit's buried set holds at every size.
   dem::clump::ClumpShape contact_shape(const dem::clump::ClumpShape& shape) const {
-    if (buried_margin_ < 0.0) return shape;
-    const double smallest = *std::min_element(shape.radii.begin(), shape.radii.end());
-    return dem::clump::without(shape, dem::clump::buried_spheres(shape, buried_margin_ * smallest));
+    return contact_spheres(shape, buried_margin_);
   }
   const dem::particle::StalkTemplate& template_;
   const dem::particle::Level& level_;
@@ -195,6 +196,40 @@ std::vector<dem::walls::Wall> cylinder_tube(const Setup& s, int steel) {
 
 }  // namespace
 
+Observation read_observation(const config::Table& c) {
+  Observation o;
+  const auto v = c.table("views");
+  o.views = v.strings("directions");
+  for (const auto& d : o.views)
+    if (d != "+X" && d != "-X" && d != "+Y" && d != "-Y")
+      throw std::invalid_argument(v.where("directions") + ": key 'views.directions': expected \"+X\", \"-X\", "
+                                  "\"+Y\" or \"-Y\", got \"" + d + "\"");
+  if (o.views.empty())
+    throw std::invalid_argument(v.where("directions") + ": key 'views.directions': expected at least one view");
+  o.field_width = v.number_in("field_width", 0.01, 20.0);
+  o.width_px = integer_in(v, "width_px", 64, 20000);
+  o.height_px = integer_in(v, "height_px", 32, 20000);
+  o.supersampling = integer_in(v, "supersampling", 1, 8);
+  o.view_tilt_deg = v.number_in("tilt_deg", -45.0, 45.0, 0.0);
+  o.save_stages = v.string("save_stages", "");
+  if (!o.save_stages.empty() && std::find(o.views.begin(), o.views.end(), o.save_stages) == o.views.end())
+    throw std::invalid_argument(v.where("save_stages") + ": key 'views.save_stages': expected one of the views or "
+                                "\"\", got \"" + o.save_stages + "\"");
+
+  const auto m = c.table("measurement");
+  o.band.toe_fraction = m.number_in("toe_fraction", imaging::toe_fraction_spec.minimum, imaging::toe_fraction_spec.maximum);
+  o.band.apex_fraction = m.number_in("apex_fraction", imaging::apex_fraction_spec.minimum, imaging::apex_fraction_spec.maximum);
+  o.band.validate(m.where());
+  o.sectors = integer_in(m, "sectors", 2, 360);
+  if (o.sectors % 2 != 0)
+    throw std::invalid_argument(m.where("sectors") + ": key 'measurement.sectors': expected an even number "
+                                "(opposite sectors are paired), got " + std::to_string(o.sectors));
+  o.bin_width = m.number_in("bin_width", 1e-5, 0.1);
+  o.threshold =
+      imaging::Threshold::parse(m.string("threshold", "otsu"), m.where("threshold") + ": key 'measurement.threshold'");
+  return o;
+}
+
 Setup read_setup(const config::Table& c) {
   Setup s;
   s.repeats = integer_in(c, "repeats", 1, 1000);
@@ -274,38 +309,65 @@ Setup read_setup(const config::Table& c) {
                                 "procedure.settle_time (" + std::to_string(s.settle_time) + " s), got " +
                                 std::to_string(s.total_time));
 
-  const auto v = c.table("views");
-  s.views = v.strings("directions");
-  for (const auto& d : s.views)
-    if (d != "+X" && d != "-X" && d != "+Y" && d != "-Y")
-      throw std::invalid_argument(v.where("directions") + ": key 'views.directions': expected \"+X\", \"-X\", "
-                                  "\"+Y\" or \"-Y\", got \"" + d + "\"");
-  if (s.views.empty())
-    throw std::invalid_argument(v.where("directions") + ": key 'views.directions': expected at least one view");
-  s.field_width = v.number_in("field_width", 0.01, 20.0);
-  s.width_px = integer_in(v, "width_px", 64, 20000);
-  s.height_px = integer_in(v, "height_px", 32, 20000);
-  s.supersampling = integer_in(v, "supersampling", 1, 8);
-  s.view_tilt_deg = v.number_in("tilt_deg", -45.0, 45.0, 0.0);
-  s.save_stages = v.string("save_stages", "");
-  if (!s.save_stages.empty() && std::find(s.views.begin(), s.views.end(), s.save_stages) == s.views.end())
-    throw std::invalid_argument(v.where("save_stages") + ": key 'views.save_stages': expected one of the views or "
-                                "\"\", got \"" + s.save_stages + "\"");
-
+  static_cast<Observation&>(s) = read_observation(c);
   const auto m = c.table("measurement");
-  s.band.toe_fraction = m.number_in("toe_fraction", imaging::toe_fraction_spec.minimum, imaging::toe_fraction_spec.maximum);
-  s.band.apex_fraction = m.number_in("apex_fraction", imaging::apex_fraction_spec.minimum, imaging::apex_fraction_spec.maximum);
-  s.band.validate(m.where());
-  s.sectors = integer_in(m, "sectors", 2, 360);
-  if (s.sectors % 2 != 0)
-    throw std::invalid_argument(m.where("sectors") + ": key 'measurement.sectors': expected an even number "
-                                "(opposite sectors are paired), got " + std::to_string(s.sectors));
-  s.bin_width = m.number_in("bin_width", 1e-5, 0.1);
-  s.threshold =
-      imaging::Threshold::parse(m.string("threshold", "otsu"), m.where("threshold") + ": key 'measurement.threshold'");
   s.piles_from = m.string("piles_from", "");
   s.piles_from_where = m.where("piles_from");
   return s;
+}
+
+dem::clump::ClumpShape contact_spheres(const dem::clump::ClumpShape& shape, double buried_margin) {
+  if (buried_margin < 0.0) return shape;
+  const double smallest = *std::min_element(shape.radii.begin(), shape.radii.end());
+  return dem::clump::without(shape, dem::clump::buried_spheres(shape, buried_margin * smallest));
+}
+
+std::string spheres_csv(const std::vector<PileSphere>& spheres, double base_z) {
+  std::ostringstream csv;
+  // 17 digits: the state read back by measurement.piles_from renders exactly as this one.
+  csv << std::setprecision(17) << "# base_z_m = " << base_z << "\n" << "x_m,y_m,z_m,radius_m,chassis\n";
+  for (const auto& s : spheres)
+    csv << s.sphere.centre[0] << ',' << s.sphere.centre[1] << ',' << s.sphere.centre[2] << ',' << s.sphere.radius << ','
+        << (s.chassis ? 1 : 0) << '\n';
+  return csv.str();
+}
+
+std::vector<PileSphere> read_spheres_csv(const std::filesystem::path& file, double& base_z) {
+  const auto table = calibration::DataTable::read(file);
+  const auto x = table.numeric_column("x_m"), y = table.numeric_column("y_m"), z = table.numeric_column("z_m"),
+             r = table.numeric_column("radius_m");
+  const Eigen::VectorXd chassis =
+      table.has_column("chassis") ? table.numeric_column("chassis") : Eigen::VectorXd::Zero(x.size());
+  std::vector<PileSphere> out;
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    const auto row = static_cast<std::size_t>(i);
+    if (!(r[i] > 0.0))
+      throw std::invalid_argument(file.string() + ":" + std::to_string(table.line(row)) +
+                                  ": column 'radius_m': expected a positive radius, got " + table.cell(row, table.column_index("radius_m")));
+    if (chassis[i] != 0.0 && chassis[i] != 1.0)
+      throw std::invalid_argument(file.string() + ":" + std::to_string(table.line(row)) +
+                                  ": column 'chassis': expected 0 (pile) or 1 (chassis), got " +
+                                  table.cell(row, table.column_index("chassis")));
+    PileSphere p;
+    p.sphere.centre = {x[i], y[i], z[i]};
+    p.sphere.radius = r[i];
+    p.chassis = chassis[i] != 0.0;
+    out.push_back(p);
+  }
+  base_z = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t k = 0; k < table.comments().size(); ++k) {
+    std::string c = table.comments()[k];
+    const auto first = c.find_first_not_of(" \t");
+    if (first == std::string::npos || c.compare(first, 8, "base_z_m") != 0) continue;
+    const auto eq = c.find('=', first + 8);
+    double value = 0.0;
+    if (eq == std::string::npos || c.find_first_not_of(" \t", first + 8) != eq ||
+        !calibration::parse_number(std::string_view(c).substr(eq + 1), value))
+      throw std::invalid_argument(file.string() + ":" + std::to_string(table.comment_lines()[k]) +
+                                  ": comment 'base_z_m': expected '# base_z_m = HEIGHT' in metres, got '#" + c + "'");
+    base_z = value;
+  }
+  return out;
 }
 
 SimulationOutcome load_outcome(const std::filesystem::path& folder, const std::string& suffix,
@@ -314,16 +376,10 @@ SimulationOutcome load_outcome(const std::filesystem::path& folder, const std::s
   const auto spheres_file = folder / ("spheres" + suffix + ".csv");
   if (!std::filesystem::exists(spheres_file))
     throw std::invalid_argument(spheres_file.string() + ": no such file (the pile of the run to re-measure)");
-  const auto spheres = calibration::DataTable::read(spheres_file);
-  const auto x = spheres.numeric_column("x_m"), y = spheres.numeric_column("y_m"), z = spheres.numeric_column("z_m"),
-             r = spheres.numeric_column("radius_m"), chassis = spheres.numeric_column("chassis");
-  for (Eigen::Index i = 0; i < x.size(); ++i) {
-    PileSphere p;
-    p.sphere.centre = {x[i], y[i], z[i]};
-    p.sphere.radius = r[i];
-    p.chassis = chassis[i] != 0.0;
-    out.spheres.push_back(p);
-  }
+  // The base is taken from the run's record below (chassis_top_m), as simulate() gave it; the
+  // file's own copy is for readers that have only the file.
+  double file_base = 0.0;
+  out.spheres = read_spheres_csv(spheres_file, file_base);
   const auto series_file = folder / ("series" + suffix + ".csv");
   if (!std::filesystem::exists(series_file))
     throw std::invalid_argument(series_file.string() + ": no such file (the series of the run to re-measure)");
@@ -753,7 +809,7 @@ std::string profile_csv(const Profile& profile) {
   return out.str();
 }
 
-imaging::render::Camera view_camera(const Setup& setup, const std::string& direction) {
+imaging::render::Camera view_camera(const Observation& setup, const std::string& direction) {
   imaging::render::Camera camera;
   const double sign = direction[0] == '-' ? -1.0 : 1.0;
   const double pitch = setup.view_tilt_deg * M_PI / 180.0, level = std::cos(pitch);
@@ -766,6 +822,70 @@ imaging::render::Camera view_camera(const Setup& setup, const std::string& direc
   const double field_height = setup.field_width * setup.height_px / setup.width_px;
   camera.look_at = {0.0, 0.0, 0.5 * field_height - 0.02 * field_height};
   return camera;
+}
+
+std::string view_stem(const std::string& direction) {
+  return std::string("view_") + (direction[0] == '+' ? "plus_" : "minus_") +
+         static_cast<char>(std::tolower(static_cast<unsigned char>(direction[1])));
+}
+
+PileMeasurement measure_pile(const std::vector<PileSphere>& spheres, double base_z, const Observation& observation,
+                             bool keep_stages, const PileObserver& observer) {
+  std::vector<imaging::render::Sphere> all, pile;
+  for (const auto& s : spheres) {
+    all.push_back(s.sphere);
+    if (!s.chassis) pile.push_back(s.sphere);
+  }
+  if (pile.empty()) throw std::invalid_argument("the pile has no spheres off the chassis");
+  imaging::ReposeImageOptions options;
+  options.polarity = imaging::Polarity::dark;
+  options.band = observation.band;
+  options.threshold = observation.threshold;
+  // The level camera's calibration: an orthographic view's pixels are square, field_width wide.
+  const double metres_per_px = observation.field_width / observation.width_px;
+  auto mean_of = [](const std::vector<double>& v) {
+    return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+  };
+
+  PileMeasurement out;
+  std::vector<double> angles, heights, radii;
+  std::vector<std::map<long, double>> image_sides;
+  for (const auto& direction : observation.views) {
+    ViewMeasurement view;
+    view.direction = direction;
+    view.image = imaging::render::render(all, view_camera(observation, direction));
+    if (observer.rendered) observer.rendered(direction, view.image);
+    view.has_stages = keep_stages && direction == observation.save_stages;
+    try {
+      view.measured = imaging::measure_repose_image(view.image, options, "view " + direction,
+                                                    view.has_stages ? &view.stages : nullptr);
+    } catch (const std::invalid_argument& e) {
+      throw ViewUnmeasurable(direction, e.what());
+    }
+    try {
+      view.silhouette = silhouette_angle(pile, direction, base_z, observation.bin_width, observation.band);
+    } catch (const std::invalid_argument& e) {
+      view.silhouette_error = e.what();
+    }
+    view.geometry = view_geometry(view.measured, metres_per_px, observation.bin_width);
+    angles.push_back(view.measured.angle_deg());
+    heights.push_back(view.geometry.pile_height);
+    radii.push_back(view.geometry.base_radius);
+    image_sides.push_back(view.geometry.left_profile);
+    image_sides.push_back(view.geometry.right_profile);
+    if (observer.measured) observer.measured(view);
+    out.views.push_back(std::move(view));
+  }
+  out.angle_deg = mean_of(angles);
+  out.pile_height = mean_of(heights);
+  out.base_radius = mean_of(radii);
+  out.profile = combine_profiles(image_sides, observation.bin_width);
+  try {
+    out.geometric = geometric_angle(pile, base_z, observation.sectors, observation.bin_width, observation.band);
+  } catch (const std::invalid_argument& e) {
+    out.geometric_error = e.what();
+  }
+  return out;
 }
 
 }  // namespace calbench::lab::repose

@@ -13,12 +13,16 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <optional>
+#include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "bench/config/strict_toml.hpp"
+#include "dem/clump/mass_properties.hpp"
 #include "dem/material/material.hpp"
 #include "dem/particle/stalk.hpp"
 #include "imaging/line_fit.hpp"
@@ -28,8 +32,29 @@
 
 namespace calbench::lab::repose {
 
-/// Everything the test reads from its config, in SI units.
-struct Setup {
+/// The instrument: the cameras of [views] and the rules of [measurement] (data/lab/repose.toml),
+/// everything that photographs and measures a pile once it stands. `calbench pile measure` reads
+/// these alone and measures a pile made by any code with them.
+struct Observation {
+  std::vector<std::string> views;
+  /// [deg] the cameras pitched down by this angle (negative: up) instead of looking level: a tilt
+  /// error of the photographs. The pixel scale stays the level camera's (field_width / width_px).
+  double view_tilt_deg = 0.0;
+  imaging::Threshold threshold;  ///< binarisation of the views (imaging/threshold.hpp)
+  double field_width = 0.3;
+  int width_px = 1500, height_px = 500, supersampling = 2;
+  std::string save_stages;
+  imaging::SideBand band;
+  int sectors = 8;
+  double bin_width = 0.002;
+};
+
+/// Reads [views] and [measurement] of a repose config (all but measurement.piles_from, which
+/// belongs to the simulation), strictly: ranges named in errors.
+Observation read_observation(const config::Table& config);
+
+/// Everything the test reads from its config, in SI units: the instrument and the simulation.
+struct Setup : Observation {
   // contact
   std::string rolling_model = "edem_standard";
   /// "none" (the paper's Hertz-Mindlin, no cohesion) | "jkr": the simplified JKR pull-off
@@ -62,18 +87,6 @@ struct Setup {
   /// order: the pile holds the declared law) | "fill_gaps" (each batch draws afresh and keeps what
   /// fits: small stalks favoured).
   std::string size_delivery = "as_drawn";
-  // observation
-  std::vector<std::string> views;
-  /// [deg] the cameras pitched down by this angle (negative: up) instead of looking level: a tilt
-  /// error of the photographs. The pixel scale stays the level camera's (field_width / width_px).
-  double view_tilt_deg = 0.0;
-  imaging::Threshold threshold;  ///< binarisation of the views (imaging/threshold.hpp)
-  double field_width = 0.3;
-  int width_px = 1500, height_px = 500, supersampling = 2;
-  std::string save_stages;
-  imaging::SideBand band;
-  int sectors = 8;
-  double bin_width = 0.002;
   int repeats = 1;
   /// measurement.piles_from: the folder of an earlier repose run whose piles are photographed and
   /// measured again instead of simulated ("" simulates). That run must have simulated exactly what
@@ -92,6 +105,21 @@ struct PileSphere {
   imaging::render::Sphere sphere;
   bool chassis = false;
 };
+
+/// The spheres of a stalk that take part in contacts: `shape` without those buried deeper than
+/// `buried_margin` times its smallest sphere radius (dem/clump/buried.hpp); a negative margin
+/// keeps every sphere.
+dem::clump::ClumpShape contact_spheres(const dem::clump::ClumpShape& shape, double buried_margin);
+
+/// The spheres of a pile as spheres<suffix>.csv holds them (columns x_m, y_m, z_m, radius_m and
+/// chassis, 0 or 1; 17 digits, so that a pile read back renders exactly as it was) and the comment
+/// line `# base_z_m = Z`, the height the profiles from positions are measured from (the chassis
+/// stalks' mean top).
+std::string spheres_csv(const std::vector<PileSphere>& spheres, double base_z);
+/// Reads such a file: every row a sphere (chassis optional, 0 by default; a radius must be positive).
+/// `base_z` gets the comment line's value, NaN without one. Throws std::invalid_argument naming the
+/// file, line and column.
+std::vector<PileSphere> read_spheres_csv(const std::filesystem::path& file, double& base_z);
 
 /// One row of the kinetic-energy series.
 struct Sample {
@@ -189,8 +217,62 @@ Profile combine_profiles(const std::vector<std::map<long, double>>& sides, doubl
 std::string profile_csv(const Profile& profile);
 
 /// The camera of a view ("+X" looks along +X ...), centred on the cylinder axis, its picture's
-/// bottom edge just below the steel plate; pitched down by setup.view_tilt_deg about the same
-/// centre point, so a level camera (0) is the paper's view of 2.4.1.
-imaging::render::Camera view_camera(const Setup& setup, const std::string& direction);
+/// bottom edge just below the steel plate; pitched down by view_tilt_deg about the same centre
+/// point, so a level camera (0) is the paper's view of 2.4.1.
+imaging::render::Camera view_camera(const Observation& observation, const std::string& direction);
+
+/// The file stem of a view's picture: "+X" -> "view_plus_x".
+std::string view_stem(const std::string& direction);
+
+/// One view of a pile, as the test photographs and measures it.
+struct ViewMeasurement {
+  std::string direction;
+  cv::Mat image;                       ///< the rendered view
+  imaging::ReposeImageResult measured; ///< the image pipeline's result
+  imaging::ReposeImageStages stages;   ///< the pipeline's stage pictures, if they were asked for
+  bool has_stages = false;
+  ViewGeometry geometry;               ///< through the level camera's field_width / width_px
+  /// The outline the same camera sees, computed from the pile's positions (silhouette_angle); empty
+  /// with `silhouette_error` when it cannot be fitted: the cross-check must not cost the measurement.
+  std::optional<imaging::ProfileFit> silhouette;
+  std::string silhouette_error;
+};
+
+/// What the instrument says of one pile.
+struct PileMeasurement {
+  std::vector<ViewMeasurement> views;  ///< in the order of Observation::views
+  double angle_deg = 0.0;              ///< [deg] the mean of the views' image angles (the paper's angle)
+  double pile_height = 0.0;            ///< [m] the mean of the views' pile heights
+  double base_radius = 0.0;            ///< [m] the mean of the views' base radii
+  Profile profile;                     ///< both sides of every view (combine_profiles)
+  /// The sector angle from positions (geometric_angle); empty with `geometric_error` when it cannot be fitted.
+  std::optional<GeometricAngle> geometric;
+  std::string geometric_error;
+};
+
+/// A view the image pipeline could not measure, and why (the pipeline's own message).
+struct ViewUnmeasurable : std::runtime_error {
+  ViewUnmeasurable(std::string view, std::string why)
+      : std::runtime_error("the image pipeline could not measure view " + view + ": " + why),
+        direction(std::move(view)), reason(std::move(why)) {}
+  std::string direction, reason;
+};
+
+/// Called while measure_pile goes: `rendered` with each view's picture before the pipeline
+/// measures it (so that a picture it cannot measure can still be looked at), `measured` after.
+struct PileObserver {
+  std::function<void(const std::string& direction, const cv::Mat& image)> rendered;
+  std::function<void(const ViewMeasurement& view)> measured;
+};
+
+/// The repose test's measurement of a pile standing in its frame (z up, the steel plate at z = 0,
+/// the cylinder's axis at x = y = 0): every sphere, chassis included, rendered along each of
+/// `observation.views` and measured by the image pipeline (dark pile, observation.threshold and
+/// .band, section 2.4.1); the pile's spheres (not the chassis) give the silhouettes and the sector
+/// angle from positions, heights measured from `base_z`. The stages of the view named by
+/// observation.save_stages are kept when `keep_stages`. Throws std::invalid_argument for a pile
+/// without a sphere off the chassis, ViewUnmeasurable for a view the pipeline cannot measure.
+PileMeasurement measure_pile(const std::vector<PileSphere>& spheres, double base_z, const Observation& observation,
+                             bool keep_stages, const PileObserver& observer = {});
 
 }  // namespace calbench::lab::repose

@@ -1,6 +1,6 @@
 // `calbench run repose`: the cylinder-lifting test of section 2.4 [Liu et al., cotton stalk DEM
 // calibration, open access], the simulation in repose.cpp, the photographs and the result here.
-#include <cctype>
+#include <algorithm>
 #include <cstdio>
 #include <iomanip>
 #include <map>
@@ -19,11 +19,6 @@
 
 namespace calbench::lab {
 namespace {
-
-std::string view_stem(const std::string& direction) {
-  return std::string("view_") + (direction[0] == '+' ? "plus_" : "minus_") +
-         static_cast<char>(std::tolower(static_cast<unsigned char>(direction[1])));
-}
 
 nlohmann::json side_json(const imaging::SideFit& s) {
   return {{"angle_deg", s.angle_deg}, {"r2", s.line.r_squared}, {"points", s.line.points},
@@ -128,10 +123,6 @@ LabResult run(const config::Table& config, RunContext& ctx) {
       {"repeats", setup.repeats},
       {"piles_from", setup.piles_from}};
 
-  imaging::ReposeImageOptions options;
-  options.polarity = imaging::Polarity::dark;
-  options.band = setup.band;
-  options.threshold = setup.threshold;
   // The level camera's calibration: an orthographic view's pixels are square, field_width wide.
   const double metres_per_px = setup.field_width / setup.width_px;
 
@@ -162,17 +153,7 @@ LabResult run(const config::Table& config, RunContext& ctx) {
                "plot 'series" + suffix + ".csv' using 1:5 skip 1 with lines lw 2 title 'rms speed sqrt(2 KE / M)', "
                "'' using 1:($6*1000) skip 1 axes x1y2 with lines lw 2 dt 2 title 'lift'");
 
-    std::ostringstream pile_csv;
-    // 17 digits: the state read back by measurement.piles_from renders exactly as this one.
-    pile_csv << std::setprecision(17) << "x_m,y_m,z_m,radius_m,chassis\n";
-    std::vector<imaging::render::Sphere> all, pile;
-    for (const auto& s : outcome.spheres) {
-      all.push_back(s.sphere);
-      if (!s.chassis) pile.push_back(s.sphere);
-      pile_csv << s.sphere.centre[0] << ',' << s.sphere.centre[1] << ',' << s.sphere.centre[2] << ',' << s.sphere.radius
-               << ',' << (s.chassis ? 1 : 0) << '\n';
-    }
-    ctx.write_artefact("spheres" + suffix + ".csv", pile_csv.str());
+    ctx.write_artefact("spheres" + suffix + ".csv", repose::spheres_csv(outcome.spheres, outcome.chassis_top));
     // What the factory delivered against the declared size law (2.2.2), per repeat and pooled.
     nlohmann::json delivered = nullptr;
     if (!outcome.diameter_factors.empty()) {
@@ -191,79 +172,72 @@ LabResult run(const config::Table& config, RunContext& ctx) {
       all_diameter_factors.insert(all_diameter_factors.end(), outcome.diameter_factors.begin(),
                                   outcome.diameter_factors.end());
     }
-    if (pile.empty()) throw std::runtime_error("repose: no stalk is left on the chassis (all fell off or none was made)");
+    if (std::all_of(outcome.spheres.begin(), outcome.spheres.end(), [](const repose::PileSphere& s) { return s.chassis; }))
+      throw std::runtime_error("repose: no stalk is left on the chassis (all fell off or none was made)");
+
+    // Each view's picture is saved before the pipeline measures it, so that one it cannot measure
+    // can be looked at; its stages after.
+    repose::PileObserver observer;
+    observer.rendered = [&](const std::string& direction, const cv::Mat& image) {
+      std::vector<unsigned char> png;
+      cv::imencode(".png", image, png);
+      ctx.write_artefact(repose::view_stem(direction) + suffix + ".png", std::string(png.begin(), png.end()));
+    };
+    observer.measured = [&](const repose::ViewMeasurement& view) {
+      if (view.has_stages)
+        for (const auto& path : imaging::write_stages(view.stages, ctx.out, repose::view_stem(view.direction) + suffix))
+          ctx.artefacts.push_back(path.filename().string());
+    };
+    repose::PileMeasurement measured;
+    try {
+      measured = repose::measure_pile(outcome.spheres, outcome.chassis_top, setup, k == 0, observer);
+    } catch (const repose::ViewUnmeasurable& e) {
+      throw std::runtime_error(std::string("repose: the image pipeline could not measure view ") + e.direction + " (" +
+                               repose::view_stem(e.direction) + suffix + ".png): " + e.reason);
+    }
 
     nlohmann::json views = nlohmann::json::array();
     std::vector<double> view_angles, view_heights, view_radii;
-    std::vector<std::map<long, double>> image_sides;
-    for (const auto& direction : setup.views) {
-      const auto camera = repose::view_camera(setup, direction);
-      const cv::Mat image = imaging::render::render(all, camera);
-      std::vector<unsigned char> png;
-      cv::imencode(".png", image, png);
-      const std::string stem = view_stem(direction) + suffix;
-      ctx.write_artefact(stem + ".png", std::string(png.begin(), png.end()));
-      imaging::ReposeImageStages stages;
-      const bool save = k == 0 && direction == setup.save_stages;
-      imaging::ReposeImageResult measured;
-      try {
-        measured = imaging::measure_repose_image(image, options, "view " + direction, save ? &stages : nullptr);
-      } catch (const std::invalid_argument& e) {
-        throw std::runtime_error(std::string("repose: the image pipeline could not measure view ") + direction + " (" +
-                                 stem + ".png): " + e.what());
-      }
-      if (save)
-        for (const auto& path : imaging::write_stages(stages, ctx.out, stem))
-          ctx.artefacts.push_back(path.filename().string());
-      // The cross-check must not cost the measurement: a profile it cannot fit is reported as such.
+    for (const auto& view : measured.views) {
       nlohmann::json silhouette;
-      try {
-        const auto from_positions =
-            repose::silhouette_angle(pile, direction, outcome.chassis_top, setup.bin_width, setup.band);
-        silhouette = {{"angle_deg", from_positions.angle_deg()},
-                      {"left", side_json(from_positions.left)},
-                      {"right", side_json(from_positions.right)},
-                      {"height_m", from_positions.height}};
-      } catch (const std::invalid_argument& e) {
-        silhouette = {{"angle_deg", nullptr}, {"error", e.what()}};
-      }
-      view_angles.push_back(measured.angle_deg());
-      const auto geometry = repose::view_geometry(measured, metres_per_px, setup.bin_width);
-      const double pile_height_m = geometry.pile_height, base_radius_m = geometry.base_radius;
-      view_heights.push_back(pile_height_m);
-      view_radii.push_back(base_radius_m);
-      image_sides.push_back(geometry.left_profile);
-      image_sides.push_back(geometry.right_profile);
-      views.push_back({{"direction", direction},
-                       {"image", stem + ".png"},
-                       {"angle_deg", measured.angle_deg()},
-                       {"left", side_json(measured.left)},
-                       {"right", side_json(measured.right)},
-                       {"pile_height_px", measured.height_px},
-                       {"pile_height_m", pile_height_m},
-                       {"base_radius_m", base_radius_m},
+      if (view.silhouette)
+        silhouette = {{"angle_deg", view.silhouette->angle_deg()},
+                      {"left", side_json(view.silhouette->left)},
+                      {"right", side_json(view.silhouette->right)},
+                      {"height_m", view.silhouette->height}};
+      else
+        silhouette = {{"angle_deg", nullptr}, {"error", view.silhouette_error}};
+      view_angles.push_back(view.measured.angle_deg());
+      view_heights.push_back(view.geometry.pile_height);
+      view_radii.push_back(view.geometry.base_radius);
+      views.push_back({{"direction", view.direction},
+                       {"image", repose::view_stem(view.direction) + suffix + ".png"},
+                       {"angle_deg", view.measured.angle_deg()},
+                       {"left", side_json(view.measured.left)},
+                       {"right", side_json(view.measured.right)},
+                       {"pile_height_px", view.measured.height_px},
+                       {"pile_height_m", view.geometry.pile_height},
+                       {"base_radius_m", view.geometry.base_radius},
                        {"metres_per_px", metres_per_px},
-                       {"base_strip", measured.base_strip},
+                       {"base_strip", view.measured.base_strip},
                        {"silhouette_from_positions", silhouette}});
     }
-    const double views_mean = mean_of(view_angles);
+    const double views_mean = measured.angle_deg;
     if (setup.repeats == 1) {
       result.samples = view_angles;
       height_samples = view_heights;
       radius_samples = view_radii;
     } else {
       result.samples.push_back(views_mean);
-      height_samples.push_back(mean_of(view_heights));
-      radius_samples.push_back(mean_of(view_radii));
+      height_samples.push_back(measured.pile_height);
+      radius_samples.push_back(measured.base_radius);
     }
-    ctx.write_artefact("profile" + suffix + ".csv",
-                       repose::profile_csv(repose::combine_profiles(image_sides, setup.bin_width)));
+    ctx.write_artefact("profile" + suffix + ".csv", repose::profile_csv(measured.profile));
 
     nlohmann::json geometric_json;
     nlohmann::json positions_profile = nullptr;
-    try {
-      const auto geometric =
-          repose::geometric_angle(pile, outcome.chassis_top, setup.sectors, setup.bin_width, setup.band);
+    if (measured.geometric) {
+      const auto& geometric = *measured.geometric;
       all_geometric.push_back(geometric.angle_deg);
       positions_profile = "profile_positions" + suffix + ".csv";
       ctx.write_artefact(positions_profile.get<std::string>(),
@@ -275,8 +249,8 @@ LabResult run(const config::Table& config, RunContext& ctx) {
                            {"right", side_json(p.fit.right)},
                            {"height_m", p.fit.height}});
       geometric_json = {{"angle_deg", geometric.angle_deg}, {"sd_deg", geometric.sd_deg}, {"sector_pairs", sectors}};
-    } catch (const std::invalid_argument& e) {
-      geometric_json = {{"angle_deg", nullptr}, {"error", e.what()}};
+    } else {
+      geometric_json = {{"angle_deg", nullptr}, {"error", measured.geometric_error}};
     }
     const nlohmann::json difference =
         geometric_json["angle_deg"].is_null() ? nlohmann::json(nullptr)
@@ -285,8 +259,8 @@ LabResult run(const config::Table& config, RunContext& ctx) {
         {{"seed", seed},
          {"views", views},
          {"angle_deg", views_mean},
-         {"pile_height_m", mean_of(view_heights)},
-         {"base_radius_m", mean_of(view_radii)},
+         {"pile_height_m", measured.pile_height},
+         {"base_radius_m", measured.base_radius},
          {"profile_csv", "profile" + suffix + ".csv"},
          {"profile_positions_csv", positions_profile},
          {"geometric", geometric_json},
