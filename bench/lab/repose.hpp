@@ -6,7 +6,9 @@
 // or 5 s. The pile is photographed along +X and +Y (imaging/render/orthographic.hpp) and measured by
 // the same image pipeline as a photograph (imaging/repose_image.hpp); the mean of the views is the
 // angle, as in the paper. Beside it, the angle from particle positions: the outer surface of each
-// azimuthal sector, fitted with the same apex and toe rule (imaging/line_fit.hpp).
+// azimuthal sector, fitted with the same apex and toe rule (imaging/line_fit.hpp). measure_pile
+// does all of this for a standing pile, the test's own or one read from another code's file
+// (bench/lab/pile_file.hpp, `calbench pile measure`).
 //
 // Config: data/lab/repose.toml. `calbench run repose` registers it (repose.cpp).
 #include <cstdint>
@@ -53,6 +55,9 @@ struct Observation {
 /// belongs to the simulation), strictly: ranges named in errors.
 Observation read_observation(const config::Table& config);
 
+/// particles.buried_margin unless the config sets it (see Setup::buried_margin).
+inline constexpr double default_buried_margin = 0.25;
+
 /// Everything the test reads from its config, in SI units: the instrument and the simulation.
 struct Setup : Observation {
   // contact
@@ -70,7 +75,7 @@ struct Setup : Observation {
   int count = 0;
   /// particles.buried_margin: spheres buried deeper than this fraction of the stalk's smallest
   /// sphere radius are left out of the contacts (their mass stays); negative keeps all.
-  double buried_margin = 0.25;
+  double buried_margin = default_buried_margin;
   // apparatus
   double cylinder_diameter = 0.1, cylinder_height = 0.2, lift_speed = 0.05;
   std::string lifted_cylinder = "two_sided";  ///< "two_sided" exact shell | "mesh" of cylinder_sectors meshes
