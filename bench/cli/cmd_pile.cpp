@@ -261,7 +261,7 @@ void add(CLI::App& root) {
   cmd->add_option("--config", o.config_file, "TOML file of [views] and [measurement] layered over the repose test's");
   cmd->add_option("--set", o.sets, "Override one key of [views] or [measurement], e.g. --set views.field_width=0.3 (repeatable)");
   cmd->add_flag("--quick", o.quick, "The views of the repose config's [quick] section, as `calbench run repose --quick`");
-  cmd->add_option("--out", o.out, "Folder for the views, the +X view's image stages, the profiles, spheres.csv and pile.json");
+  cmd->add_option("--out", o.out, "Folder for the views, the image stages of views.save_stages, the profiles, spheres.csv and pile.json");
   cmd->add_flag("--json", o.json, "Print JSON instead of the summary");
   cmd->footer("The pile must stand in the repose test's frame: z up, the steel plate at z = 0, the cylinder's axis "
               "at x = y = 0. File formats and columns: docs/cli.md#calbench-pile-measure.");
