@@ -306,7 +306,7 @@ Pour pour(const Settings& s, std::uint64_t seed, int threads, const std::functio
                                                             bounding_radii, 50);
       if (placed.empty()) break;
       // One factor for diameter and length: the template's default law (independent = false).
-      const auto stalk = scaled_particle(unit, f);
+      const auto stalk = dem::particle::scaled(unit, f);
       sim.add_clump(stalk.shape, stalk.mass, 0, placed[0].position, placed[0].orientation, Vec3(0, 0, -1.0),
                     Vec3::Zero());
       positions.push_back(placed[0].position);

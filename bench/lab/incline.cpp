@@ -88,26 +88,9 @@ dem::Simulation StalkOnSteel::simulation() const {
   return dem::Simulation(table, law);
 }
 
-dem::particle::StalkParticle scaled_particle(const dem::particle::StalkParticle& unit, double factor) {
-  dem::particle::StalkParticle p = unit;
-  for (auto& c : p.shape.centres) c *= factor;
-  for (auto& r : p.shape.radii) r *= factor;
-  p.length *= factor;
-  p.diameter *= factor;
-  p.diameter_factor *= factor;
-  p.length_factor *= factor;
-  const double f3 = factor * factor * factor, f5 = f3 * factor * factor;
-  p.mass.volume *= f3;
-  p.mass.mass *= f3;
-  p.mass.centre *= factor;
-  p.mass.inertia *= f5;
-  p.mass.principal_moments *= f5;
-  return p;
-}
-
 dem::particle::StalkParticle StalkOnSteel::draw_particle(std::mt19937_64& rng) const {
   const auto f = random_size ? dem::particle::draw_size(stalk.size_law, rng) : dem::particle::SizeFactors{1.0, 1.0};
-  if (f.diameter == f.length) return scaled_particle(unit, f.diameter);
+  if (f.diameter == f.length) return dem::particle::scaled(unit, f.diameter);
   return dem::particle::build_stalk(stalk, level, f.diameter, f.length);
 }
 

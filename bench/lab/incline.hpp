@@ -55,12 +55,6 @@ struct StalkOnSteel {
 
 StalkOnSteel read_stalk_on_steel(const config::Table& root);
 
-/// `unit` with every length times `factor`: the mass and volume times factor^3, the inertia times
-/// factor^5. build_stalk() keeps the sphere counts under a uniform scale and scales the shape
-/// exactly, so this is build_stalk(template, level, factor, factor) without the cost of the mass
-/// integration (and of the layered levels' radius and span solving).
-dem::particle::StalkParticle scaled_particle(const dem::particle::StalkParticle& unit, double factor);
-
 /// Adds `particle` as a clump turned by `orientation` (cylinder frame -> space), resting with its
 /// lowest sphere touching the plane through `plane_point` with unit normal `plane_normal`, its
 /// centre of mass above `plane_point`. Returns the clump index.

@@ -120,8 +120,9 @@ StalkParticle build_stalk(const StalkTemplate& stalk, const Level& level, double
                           double length_factor = 1.0);
 
 /// `particle` (built at some factors) scaled by `s` in every length: what build_stalk gives at
-/// factors x s for both, without its cost (the counts stay, the shape scales exactly: lengths x s,
-/// volume and mass x s^3, inertia x s^5).
+/// factors x s for both, without its cost (build_stalk keeps the counts under a uniform scale and
+/// scales the shape exactly: lengths x s, volume and mass x s^3, inertia x s^5; the mass
+/// integration and the layered levels' radius and span solving are not redone).
 StalkParticle scaled(const StalkParticle& particle, double s);
 
 /// Draws the size factors of one particle from the template's size law. Randomness is an

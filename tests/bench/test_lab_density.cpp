@@ -84,7 +84,7 @@ TEST_CASE("A stalk scaled by a factor is the stalk built at that factor", "[unit
   for (const char* level : {"coarse", "medium"}) {
     const auto unit = dem::particle::build_stalk(stalk, stalk.level(level));
     const auto built = dem::particle::build_stalk(stalk, stalk.level(level), 0.7, 0.7);
-    const auto scaled = lab::scaled_particle(unit, 0.7);
+    const auto scaled = calbench::dem::particle::scaled(unit, 0.7);
     INFO(level);
     REQUIRE(scaled.shape.radii.size() == built.shape.radii.size());
     for (std::size_t k = 0; k < built.shape.radii.size(); ++k) {
