@@ -267,7 +267,7 @@ ReposeExport export_repose(const lab::repose::Setup& s, const ReposeExportOption
         "print           \"CALBENCH lifted: ${stalks} stalks at t = $(time) s\"\n\n";
 
   in << "# ---- The pile (section 2.4.1): every sphere at the end, for `calbench pile measure --format liggghts`.\n"
-        "write_dump      all custom final.dump id type x y z radius\n";
+        "write_dump      all custom final.dump id type x y z radius modify format \"%d %d %.10g %.10g %.10g %.10g\"\n";
 
   out.files.push_back({"in.repose", in.str()});
   out.files.push_back({"cylinder.stl", tube_stl(cyl_r, s.cylinder_height, s.cylinder_facets)});
