@@ -146,8 +146,10 @@ ReposeExport export_repose(const lab::repose::Setup& s, const ReposeExportOption
         " in one piece);\n"
         "#   calbench's default is the exact two-sided cylinder.\n"
         "# - Contacts: LIGGGHTS' own Hertz-Mindlin damping from the restitution; every sphere of a stalk takes\n"
-        "#   part (calbench leaves out " << buried << " buried sphere(s) per stalk, which touch nothing). The steel's\n"
-        "#   density (" << num(s.steel.density) << " kg/m^3) is not used: the floor and the cylinder are walls.\n"
+     << (buried == 0 ? "#   part, as in calbench (none of this stalk's is buried). The steel's\n"
+                     : "#   part (calbench leaves out the " + std::to_string(buried) +
+                           " buried ones of each stalk, which touch nothing). The steel's\n")
+     << "#   density (" << num(s.steel.density) << " kg/m^3) is not used: the floor and the cylinder are walls.\n"
         "# - Factory: fix insert/pack places stalks by their bounding spheres, every insertion_interval until\n"
         "#   the count is in; calbench's factory places them by its own overlap test.\n\n";
 
