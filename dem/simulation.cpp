@@ -6,6 +6,8 @@
 #include <cmath>
 #include <numeric>
 #include <optional>
+#include <ranges>
+#include <span>
 #include <stdexcept>
 
 #include "dem/bytes.hpp"
@@ -228,11 +230,11 @@ void Simulation::drift_clump(std::size_t k, double dt) {
   q.normalize();
 }
 
-void Simulation::update_members_of(std::size_t c) const {
+template <class Members>
+void Simulation::place_members(std::size_t c, const Members& members) const {
   const Mat3 rotation = clumps_.orientation[c].toRotationMatrix();
   const Vec3 omega = clumps_.angular_velocity(c);
-  for (std::uint32_t k = 0; k < clumps_.sphere_count[c]; ++k) {
-    const std::size_t s = clumps_.first_sphere[c] + k;
+  for (const std::size_t s : members) {
     const Vec3 arm = rotation * body_offset_[s];
     spheres_.position[s] = clumps_.position[c] + arm;
     spheres_.velocity[s] = clumps_.velocity[c] + omega.cross(arm);
@@ -240,17 +242,14 @@ void Simulation::update_members_of(std::size_t c) const {
   }
 }
 
+void Simulation::update_members_of(std::size_t c) const {
+  place_members(c, std::views::iota(std::size_t{clumps_.first_sphere[c]},
+                                    std::size_t{clumps_.first_sphere[c]} + clumps_.sphere_count[c]));
+}
+
 void Simulation::update_active_members_of(std::size_t c) {
-  // The same numbers as update_members_of, for the constituents that can touch something.
-  const Mat3 rotation = clumps_.orientation[c].toRotationMatrix();
-  const Vec3 omega = clumps_.angular_velocity(c);
-  for (std::uint32_t k = active_offsets_[c]; k < active_offsets_[c + 1]; ++k) {
-    const std::size_t s = active_members_[k];
-    const Vec3 arm = rotation * body_offset_[s];
-    spheres_.position[s] = clumps_.position[c] + arm;
-    spheres_.velocity[s] = clumps_.velocity[c] + omega.cross(arm);
-    spheres_.angular_velocity[s] = omega;
-  }
+  place_members(c, std::span<const std::uint32_t>(active_members_.data() + active_offsets_[c],
+                                                  active_offsets_[c + 1] - active_offsets_[c]));
 }
 
 void Simulation::sync_members() const {

@@ -155,8 +155,11 @@ class Simulation {
   /// step's first half kick and drift after it (drifted_, drift_moved_ tell the next step).
   void evaluate(bool moved, double half_dt, bool drift_next = false);
   void drift_clump(std::size_t c, double dt);
-  void update_members_of(std::size_t c) const;
-  void update_active_members_of(std::size_t c);
+  /// Puts the listed constituents of clump c at its pose, with its velocity and spin.
+  template <class Members>
+  void place_members(std::size_t c, const Members& members) const;
+  void update_members_of(std::size_t c) const;          ///< all of c's constituents
+  void update_active_members_of(std::size_t c);         ///< those moved between builds
   /// Brings every constituent of a moving clump to its clump's pose (see spheres()).
   void sync_members() const;
   /// Whether some constituent of clump c may have moved more than half the skin since the last

@@ -11,7 +11,7 @@
 
 #include "bench/io/files.hpp"
 #include "bench/particle/stalk_template.hpp"
-#include "dem/clump/buried.hpp"
+#include "bench/lab/repose.hpp"
 #include "dem/particle/stalk.hpp"
 #include "dem/particles/insertion.hpp"
 #include "dem/simulation.hpp"
@@ -102,7 +102,10 @@ BenchmarkResult run_benchmark(const BenchmarkOptions& options) {
       smallest = std::min(smallest, unit.shape.radii[k]);
       bounding = std::max(bounding, (unit.shape.centres[k] - unit.mass.centre).norm() + unit.shape.radii[k]);
     }
-    const auto buried = clump::buried_spheres(unit.shape, 0.25 * smallest);
+    // The repose test's contact spheres (its default margin), scaled below with the stalk.
+    const auto contact = lab::repose::contact_spheres(unit.shape, lab::repose::Setup{}.buried_margin);
+    dem::particle::StalkParticle contact_unit = unit;
+    contact_unit.shape = contact;
     const auto law = stalk.size_law;
     // Mean of s^3 for s uniform in [a, b]: (b^4 - a^4) / (4 (b - a)).
     const double a = law.min_factor, b = law.max_factor;
@@ -114,10 +117,9 @@ BenchmarkResult run_benchmark(const BenchmarkOptions& options) {
       throw std::invalid_argument("benchmark: could place only " + std::to_string(placed.size()) + " of " +
                                   std::to_string(options.particles) + " stalks");
     for (const auto& p : placed) {
-      const auto body = dem::particle::scaled(unit, p.scale);
+      const auto body = dem::particle::scaled(contact_unit, p.scale);
       // Placements are of the bounding sphere around the centre of mass, which add_clump puts there.
-      sim.add_clump(clump::without(body.shape, buried), body.mass, 0, p.position, p.orientation, Vec3::Zero(),
-                    Vec3::Zero());
+      sim.add_clump(body.shape, body.mass, 0, p.position, p.orientation, Vec3::Zero(), Vec3::Zero());
     }
     sim.set_skin(0.5 * smallest * a);
   }

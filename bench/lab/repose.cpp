@@ -1,7 +1,5 @@
 #include "bench/lab/repose.hpp"
 
-#include "dem/clump/buried.hpp"
-
 #include <algorithm>
 #include <cctype>
 #include <chrono>
