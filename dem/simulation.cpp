@@ -57,6 +57,23 @@ std::size_t Simulation::add_sphere(const Vec3& position, double radius, int mate
   return i;
 }
 
+void Simulation::set_clump_contact_mass(ClumpContactMass m) {
+  clump_contact_mass_ = m;
+  for (std::size_t c = 0; c < clumps_.size(); ++c) assign_contact_masses(c);
+  forces_valid_ = false;
+}
+
+void Simulation::assign_contact_masses(std::size_t c) {
+  const std::size_t first = clumps_.first_sphere[c], count = clumps_.sphere_count[c];
+  double cubes = 0.0;
+  for (std::size_t k = first; k < first + count; ++k) cubes += spheres_.radius[k] * spheres_.radius[k] * spheres_.radius[k];
+  for (std::size_t k = first; k < first + count; ++k) {
+    const double r = spheres_.radius[k];
+    spheres_.mass[k] =
+        clump_contact_mass_ == ClumpContactMass::body ? clumps_.mass[c] : clumps_.mass[c] * (r * r * r / cubes);
+  }
+}
+
 std::size_t Simulation::add_clump(const clump::ClumpShape& shape, int material, const Vec3& position,
                                   const Quaternion& orientation, const Vec3& velocity, const Vec3& angular_velocity) {
   if (material < 0 || material >= table_.material_count())
@@ -95,6 +112,7 @@ std::size_t Simulation::add_clump(const clump::ClumpShape& shape, const clump::M
     for (auto& h : wall_history_) h.emplace_back();
   }
   clump_reach_.push_back(reach);
+  assign_contact_masses(c);
   update_members_of(c);
   forces_valid_ = false;
   wall_candidates_valid_ = false;

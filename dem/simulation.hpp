@@ -41,6 +41,14 @@ struct Box {
   bool contains(const Vec3& x) const { return (x.array() >= lo.array()).all() && (x.array() <= hi.array()).all(); }
 };
 
+/// The mass a clump's constituent brings to its contacts (their effective mass m* and so the damping
+/// of eq. 3-4, and EPSD's rolling inertia). `body`: the whole clump's, as LIGGGHTS's multisphere
+/// does; N spheres landing together then act as one contact damped sqrt(N) times harder than one
+/// contact of the N-fold stiffness (a flat 4-sphere stalk rebounds at half its restitution).
+/// `share`: the constituent's volume share m r_k^3 / sum r^3 of the clump's mass; N equal contacts
+/// closing together then damp as that one contact does. The clump's motion uses its mass either way.
+enum class ClumpContactMass { body, share };
+
 class Simulation {
  public:
   /// The table is finalised here (throws std::invalid_argument naming a missing pair).
@@ -51,6 +59,9 @@ class Simulation {
   void set_time_step(double dt) { time_step_ = dt; }       ///< [s]; see integrate/time_step.hpp
   void set_skin(double skin) { skin_ = skin; neighbours_.invalidate(); }  ///< [m] Verlet skin
   void set_threads(int threads);                            ///< OpenMP threads for this object
+  /// See ClumpContactMass (default `body`); applies to the clumps already added and to later ones.
+  void set_clump_contact_mass(ClumpContactMass m);
+  ClumpContactMass clump_contact_mass() const { return clump_contact_mass_; }
   /// Renumber spheres along a space-filling order at neighbour-list builds, so neighbours are
   /// near in memory (a large speed-up for big systems). Indices then change: follow spheres by
   /// `spheres().id`. Ignored while there are clumps (their spheres stay contiguous).
@@ -215,6 +226,9 @@ class Simulation {
   bool drifted_ = false;      // the last evaluation already did this step's first half kick and drift
   bool drift_moved_ = false;  // ... and some sphere then left its skin
   bool spatial_sorting_ = false;
+  ClumpContactMass clump_contact_mass_ = ClumpContactMass::body;
+  /// Gives clump c's constituents their contact mass under clump_contact_mass_.
+  void assign_contact_masses(std::size_t c);
   std::uint64_t builds_since_sort_ = 0;
 
   struct ThreadBuffer {

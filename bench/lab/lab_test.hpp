@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/config/strict_toml.hpp"
+#include "dem/simulation.hpp"
 
 namespace calbench::lab {
 
@@ -81,6 +82,16 @@ inline std::uint64_t splitmix64(std::uint64_t x) {
   x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
   x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
   return x ^ (x >> 31);
+}
+
+/// contact.clump_mass: "body" (the default: each constituent's contacts carry the whole stalk's mass)
+/// or "share" (its volume share); see dem::ClumpContactMass.
+inline dem::ClumpContactMass read_clump_mass(const config::Table& contact) {
+  return contact.choice("clump_mass", {"body", "share"}, "body") == "share" ? dem::ClumpContactMass::share
+                                                                             : dem::ClumpContactMass::body;
+}
+inline const char* clump_mass_name(dem::ClumpContactMass m) {
+  return m == dem::ClumpContactMass::share ? "share" : "body";
 }
 
 /// mean, sd (n-1), n and standard error of the samples, as JSON.

@@ -14,6 +14,7 @@
 #include <string_view>
 
 #include "bench/io/files.hpp"
+#include "bench/lab/lab_test.hpp"
 #include "bench/paper/paper_data.hpp"
 #include "bench/particle/stalk_template.hpp"
 #include "dem/clump/buried.hpp"
@@ -236,6 +237,7 @@ Setup read_setup(const config::Table& c) {
   std::vector<std::string> rolling;
   for (const auto& m : dem::contact::models_of("rolling")) rolling.push_back(m.name);
   s.rolling_model = contact.choice("rolling", rolling, "edem_standard");
+  s.clump_mass = read_clump_mass(contact);
   s.stalk_stalk = read_pair(contact.table("stalk_stalk"));
   s.stalk_steel = read_pair(contact.table("stalk_steel"));
   // Cohesion is not in the paper's model (Hertz-Mindlin no slip). The moisture of 22-36 % (section
@@ -439,6 +441,7 @@ SimulationOutcome simulate(const Setup& setup, std::uint64_t seed, int threads,
   dem::contact::select_model(law, "cohesion", setup.cohesion);
   dem::Simulation sim(table, law);
   sim.set_threads(threads);
+  sim.set_clump_contact_mass(setup.clump_mass);
 
   dem::walls::Wall plate;
   plate.shape = dem::walls::Plane{};

@@ -27,6 +27,7 @@
 #include "dem/clump/mass_properties.hpp"
 #include "dem/material/material.hpp"
 #include "dem/particle/stalk.hpp"
+#include "dem/simulation.hpp"
 #include "imaging/line_fit.hpp"
 #include "imaging/repose_image.hpp"
 #include "imaging/render/orthographic.hpp"
@@ -62,6 +63,7 @@ inline constexpr double default_buried_margin = 0.25;
 struct Setup : Observation {
   // contact
   std::string rolling_model = "edem_standard";
+  dem::ClumpContactMass clump_mass = dem::ClumpContactMass::body;  ///< contact.clump_mass
   /// "none" (the paper's Hertz-Mindlin, no cohesion) | "jkr": the simplified JKR pull-off
   /// 3/2 pi gamma r* of dem/contact/cohesion/jkr.hpp, gamma the pairs' surface_energy (moisture).
   std::string cohesion = "none";

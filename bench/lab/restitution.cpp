@@ -117,6 +117,7 @@ Settings read_settings(const config::Table& config) {
   s.damping = contact.string("damping", "hertz_mindlin");
   s.tangential = contact.string("tangential", "mindlin");
   s.rolling = contact.string("rolling", "edem_standard");
+  s.clump_mass = read_clump_mass(contact);
   {
     dem::contact::ContactLaw probe;  // unknown model names fail here, before any simulation
     try {
@@ -264,6 +265,7 @@ Drop run_drop(const Settings& s, std::uint64_t seed, int threads, Film* film) {
   dem::contact::select_model(law, "rolling", s.rolling);
   dem::Simulation sim(table, law);
   sim.set_threads(threads);
+  sim.set_clump_contact_mass(s.clump_mass);
   dem::walls::Wall plate;
   plate.shape = dem::walls::Plane{};
   plate.material = 1;
@@ -697,7 +699,8 @@ LabResult run(const config::Table& config, RunContext& ctx) {
       {"contact",
        {{"restitution", s.pair.restitution}, {"sliding_friction", s.pair.sliding_friction},
         {"rolling_friction", s.pair.rolling_friction}, {"normal", s.normal}, {"damping", s.damping},
-        {"tangential", s.tangential}, {"rolling", s.rolling}, {"time_step_fraction", s.time_step_fraction}}},
+        {"tangential", s.tangential}, {"rolling", s.rolling},
+        {"clump_mass", clump_mass_name(s.clump_mass)}, {"time_step_fraction", s.time_step_fraction}}},
       {"drop_height", s.drop_height},
       {"camera",
        {{"frame_rate", s.frame_rate}, {"distance", s.camera_distance}, {"perspective", s.perspective},

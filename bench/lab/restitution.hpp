@@ -53,6 +53,7 @@ struct Settings {
   double youngs_modulus_factor = 0.01;  ///< [1] every material's E (PairTable::scale_moduli, the time-scale knob)
   dem::material::PairParameters pair{0.56, 0.62, 0.16, 0.0, 0.0};
   std::string normal = "hertz", damping = "hertz_mindlin", tangential = "mindlin", rolling = "edem_standard";
+  dem::ClumpContactMass clump_mass = dem::ClumpContactMass::body;  ///< contact.clump_mass
   double time_step_fraction = 0.2;      ///< [1] of the Rayleigh time (paper 2.4.2)
   // procedure
   double drop_height = 0.3;             ///< [m] of the particle's lowest point above the plate at release

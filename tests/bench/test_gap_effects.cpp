@@ -76,6 +76,7 @@ const std::map<std::string, std::string> strong{
     {"moisture_cohesion", "0.01"},   {"rolling_model", "epsd"},      {"shape_level", "1"},
     {"size_distribution", "0.95"},   {"tilt_rate", "4"},             {"drop_height", "2"},
     {"camera_axis_offset", "15"},    {"image_threshold", "64"},      {"aspect_ratio", "2"},
+    {"clump_mass", "share"},
 };
 
 void check_neutral(const gap::Effect& e) {
@@ -184,7 +185,7 @@ TEST_CASE("Effect values are checked against their parameter, errors naming effe
 // One case per effect (a few seconds each at --quick); the first checks that none is left out.
 const std::vector<std::string> run_checked{"moisture_cohesion", "rolling_model", "shape_level", "size_distribution",
                                            "tilt_rate",         "drop_height",   "camera_axis_offset",
-                                           "image_threshold",   "aspect_ratio"};
+                                           "image_threshold",   "aspect_ratio",  "clump_mass"};
 
 TEST_CASE("Every effect on a test other than repose has a neutral-run case below", "[unit]") {
   std::vector<std::string> expected;
@@ -222,6 +223,9 @@ TEST_CASE("Otsu's threshold set explicitly reproduces the restitution test exact
 TEST_CASE("Aspect ratio factor 1 reproduces the restitution test exactly", "[unit]") {
   check_neutral(gap::find_effect("aspect_ratio"));
 }
+TEST_CASE("Contacts damped with the whole stalk's mass set explicitly reproduce the restitution test exactly", "[unit]") {
+  check_neutral(gap::find_effect("clump_mass"));
+}
 
 namespace {
 
@@ -241,7 +245,7 @@ const std::map<std::string, std::string> strong_on_repose{
     {"moisture_cohesion", "0.0075"}, {"size_distribution", "0.95"}, {"image_threshold", "64"},
     {"camera_tilt", "3"},         {"fill_height", "2.4"},        {"lift_speed", "4"},
     {"substrate", "none"},        {"fit_band", "0.1"},           {"rolling_model", "epsd"},
-    {"shape_level", "1"},         {"aspect_ratio", "2"}};
+    {"shape_level", "1"},         {"aspect_ratio", "2"},         {"clump_mass", "share"}};
 
 }  // namespace
 

@@ -49,8 +49,9 @@ TEST_CASE("gap validate names each strong hidden effect blind, raises no false a
   REQUIRE(r.status == 0);
   const auto j = nlohmann::json::parse(r.out);
 
-  // Structure: four cases, each with its answer; the scores; every output file.
-  REQUIRE(j["cases"].size() == 4);
+  // Structure: one case per full-strength number effect, one per non-neutral rolling model (EDEM's
+  // law per element and EPSD), one control; each with its answer; the scores; every output file.
+  REQUIRE(j["cases"].size() == 5);
   std::vector<std::string> ids;
   for (const auto& c : j["cases"]) {
     ids.push_back(c["id"]);
@@ -58,7 +59,8 @@ TEST_CASE("gap validate names each strong hidden effect blind, raises no false a
     CHECK(c["ranking"].size() == 3);
     CHECK(c["n_observables"].get<int>() > 0);
   }
-  CHECK(ids == std::vector<std::string>{"moisture_cohesion=0.015", "rolling_model=epsd", "tilt_rate=4", "control-1"});
+  CHECK(ids == std::vector<std::string>{"moisture_cohesion=0.015", "rolling_model=edem_element", "rolling_model=epsd",
+                                        "tilt_rate=4", "control-1"});
   CHECK(j["confusion"]["rows"] ==
         nlohmann::json::array({"moisture_cohesion", "rolling_model", "tilt_rate", "control"}));
   CHECK(j["confusion"]["columns"] ==
@@ -98,7 +100,7 @@ TEST_CASE("gap validate names each strong hidden effect blind, raises no false a
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   INFO(again.err);
   REQUIRE(again.status == 0);
-  CHECK_THAT(again.err, Contains("4 cases (4 done before)"));
+  CHECK_THAT(again.err, Contains("5 cases (5 done before)"));
   CHECK(nlohmann::json::parse(again.out) == j);
   CHECK(seconds < 10.0);
 

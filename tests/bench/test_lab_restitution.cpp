@@ -90,6 +90,29 @@ TEST_CASE("A stalk dropped flat on N spheres rebounds like one sphere damped sqr
   CHECK(flat.camera_ratio == Approx(flat.true_ratio).margin(0.006));
 }
 
+TEST_CASE("With contact masses shared by volume, a stalk dropped flat rebounds at the contact restitution", "[physics]") {
+  // contact.clump_mass = "share": each of the N contacts carries M/N (equal spheres), so each is the
+  // contact of a sphere of mass M/N and the flat landing returns the pair's restitution, as one
+  // sphere dropped on the plate does (the damping of eq. 3-4 returns e whatever the mass).
+  auto s = defaults();
+  s.level = "coarse";
+  s.orientation = "flat";
+  s.random_size = false;
+  s.time_step_fraction = 0.05;
+  s.clump_mass = calbench::dem::ClumpContactMass::share;
+  const Drop flat = run_drop(s, 11);
+  auto one = defaults();
+  one.shape = "sphere";
+  one.time_step_fraction = 0.05;
+  const Drop sphere = run_drop(one, 11);
+  INFO("flat chain, shared masses: true " << flat.true_ratio << " on " << flat.max_sphere_contacts
+                                          << " spheres; one sphere: true " << sphere.true_ratio);
+  CHECK(flat.max_sphere_contacts == 4);
+  CHECK(flat.rotation_share < 1e-3);
+  CHECK(flat.true_ratio == Approx(sphere.true_ratio).margin(0.01));
+  CHECK(flat.true_ratio > 0.5);
+}
+
 TEST_CASE("Randomly oriented stalks give back less than the contact restitution as velocity ratio, by the pinned amount", "[regression]") {
   auto s = defaults();
   s.level = "coarse";
