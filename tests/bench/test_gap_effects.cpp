@@ -76,7 +76,7 @@ const std::map<std::string, std::string> strong{
     {"moisture_cohesion", "0.01"},   {"rolling_model", "epsd"},      {"shape_level", "1"},
     {"size_distribution", "0.95"},   {"tilt_rate", "4"},             {"drop_height", "2"},
     {"camera_axis_offset", "15"},    {"image_threshold", "64"},      {"aspect_ratio", "2"},
-    {"clump_mass", "share"},
+    {"clump_mass", "share"},         {"time_step", "0.25"},
 };
 
 void check_neutral(const gap::Effect& e) {
@@ -185,7 +185,8 @@ TEST_CASE("Effect values are checked against their parameter, errors naming effe
 // One case per effect (a few seconds each at --quick); the first checks that none is left out.
 const std::vector<std::string> run_checked{"moisture_cohesion", "rolling_model", "shape_level", "size_distribution",
                                            "tilt_rate",         "drop_height",   "camera_axis_offset",
-                                           "image_threshold",   "aspect_ratio",  "clump_mass"};
+                                           "image_threshold",   "aspect_ratio",  "clump_mass",
+                                           "time_step"};
 
 TEST_CASE("Every effect on a test other than repose has a neutral-run case below", "[unit]") {
   std::vector<std::string> expected;
@@ -226,6 +227,9 @@ TEST_CASE("Aspect ratio factor 1 reproduces the restitution test exactly", "[uni
 TEST_CASE("Contacts damped with the whole stalk's mass set explicitly reproduce the restitution test exactly", "[unit]") {
   check_neutral(gap::find_effect("clump_mass"));
 }
+TEST_CASE("Time step factor 1 reproduces the restitution test exactly", "[unit]") {
+  check_neutral(gap::find_effect("time_step"));
+}
 
 namespace {
 
@@ -245,7 +249,8 @@ const std::map<std::string, std::string> strong_on_repose{
     {"moisture_cohesion", "0.0075"}, {"size_distribution", "0.95"}, {"image_threshold", "64"},
     {"camera_tilt", "3"},         {"fill_height", "2.4"},        {"lift_speed", "4"},
     {"substrate", "none"},        {"fit_band", "0.1"},           {"rolling_model", "epsd"},
-    {"shape_level", "1"},         {"aspect_ratio", "2"},         {"clump_mass", "share"}};
+    {"shape_level", "1"},         {"aspect_ratio", "2"},         {"clump_mass", "share"},
+    {"time_step", "0.5"},         {"fill_rate", "4"},            {"size_delivery", "fill_gaps"}};
 
 }  // namespace
 
@@ -267,7 +272,8 @@ TEST_CASE("Every effect on the repose test is neutral together on a cheap pile, 
   // Each new or newly repose-touching effect away from neutral (the others are checked on their
   // cheapest test above or by the sweep of bench/lab/repose_sweep.csv).
   for (const char* name :
-       {"moisture_cohesion", "size_distribution", "image_threshold", "camera_tilt", "fill_height", "aspect_ratio"}) {
+       {"moisture_cohesion", "size_distribution", "image_threshold", "camera_tilt", "fill_height", "aspect_ratio",
+        "clump_mass", "time_step", "fill_rate", "size_delivery"}) {
     INFO(name);
     const auto& e = gap::find_effect(name);
     REQUIRE(std::find(names.begin(), names.end(), name) != names.end());
