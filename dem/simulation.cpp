@@ -21,9 +21,26 @@ namespace {
 void rotate_about_body_axis(int k, double dt, Quaternion& q, Vec3& body_momentum, const Vec3& inertia) {
   const double angle = dt * body_momentum[k] / inertia[k];
   if (angle == 0.0) return;
-  const Eigen::AngleAxisd turn(angle, Vec3::Unit(k));
-  q = q * Quaternion(turn);
-  body_momentum = turn.inverse() * body_momentum;
+  // The turn is the unit quaternion (cos(angle/2), sin(angle/2) e_k): q is multiplied by it and the
+  // momentum turned back by the angle about body axis k. Both are Eigen's general formulas (the
+  // quaternion product; the rotation matrix of AngleAxis(-angle, e_k) applied to a vector) with the
+  // terms left out that are products with the turn's zero components: those are +-0 and leave every
+  // sum unchanged, so the numbers are Eigen's to the bit, without the matrix and the 16-term product.
+  // glibc's sincos is its sin and cos, bit for bit, in one argument reduction.
+  const int a = (k + 1) % 3, b = (k + 2) % 3;
+  double sh, ch;
+  ::sincos(0.5 * angle, &sh, &ch);
+  const double qw = q.w(), qk = q.coeffs()[k], qa = q.coeffs()[a], qb = q.coeffs()[b];
+  q.w() = qw * ch - qk * sh;
+  q.coeffs()[k] = qw * sh + ch * qk;
+  q.coeffs()[a] = ch * qa + qb * sh;
+  q.coeffs()[b] = ch * qb - qa * sh;
+  double s, c;
+  ::sincos(-angle, &s, &c);
+  const double ma = body_momentum[a], mb = body_momentum[b];
+  body_momentum[k] = ((1.0 - c) + c) * body_momentum[k];
+  body_momentum[a] = c * ma - s * mb;
+  body_momentum[b] = s * ma + c * mb;
 }
 
 double rolling_inertia_of(double mass, double radius) { return 1.4 * mass * radius * radius; }
