@@ -238,6 +238,7 @@ Setup read_setup(const config::Table& c) {
   for (const auto& m : dem::contact::models_of("rolling")) rolling.push_back(m.name);
   s.rolling_model = contact.choice("rolling", rolling, "edem_standard");
   s.clump_mass = read_clump_mass(contact);
+  s.rolling_arm_factor = contact.number_in("rolling_arm_factor", 1e-3, 10.0, 1.0);
   s.stalk_stalk = read_pair(contact.table("stalk_stalk"));
   s.stalk_steel = read_pair(contact.table("stalk_steel"));
   // Cohesion is not in the paper's model (Hertz-Mindlin no slip). The moisture of 22-36 % (section
@@ -433,9 +434,9 @@ SimulationOutcome simulate(const Setup& setup, std::uint64_t seed, int threads,
   dem::material::PairTable table;
   const int stalk = table.add_material(setup.stalk);
   const int steel = table.add_material(setup.steel);
-  table.set_pair("stalk", "stalk", setup.stalk_stalk);
-  table.set_pair("stalk", "steel", setup.stalk_steel);
-  table.set_pair("steel", "steel", setup.stalk_steel);  // never used: no steel-steel contact exists
+  table.set_pair("stalk", "stalk", setup.stalk_stalk_in_contact());
+  table.set_pair("stalk", "steel", setup.stalk_steel_in_contact());
+  table.set_pair("steel", "steel", setup.stalk_steel_in_contact());  // never used: no steel-steel contact exists
   dem::contact::ContactLaw law;
   dem::contact::select_model(law, "rolling", setup.rolling_model);
   dem::contact::select_model(law, "cohesion", setup.cohesion);

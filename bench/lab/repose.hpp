@@ -64,6 +64,21 @@ struct Setup : Observation {
   // contact
   std::string rolling_model = "edem_standard";
   dem::ClumpContactMass clump_mass = dem::ClumpContactMass::body;  ///< contact.clump_mass
+  /// contact.rolling_arm_factor: every rolling torque's arm times this (for the constant-torque laws
+  /// the same as mu_r times it). Under edem_element, 1 mm / 5.165 mm gives the coarse stalk's spheres
+  /// the torque the paper stalk's 1 mm epidermis spheres get (section 2.2.2, Figure 3).
+  double rolling_arm_factor = 1.0;
+  /// The pairs as the simulation uses them: rolling friction times rolling_arm_factor.
+  dem::material::PairParameters stalk_stalk_in_contact() const {
+    auto p = stalk_stalk;
+    p.rolling_friction *= rolling_arm_factor;
+    return p;
+  }
+  dem::material::PairParameters stalk_steel_in_contact() const {
+    auto p = stalk_steel;
+    p.rolling_friction *= rolling_arm_factor;
+    return p;
+  }
   /// "none" (the paper's Hertz-Mindlin, no cohesion) | "jkr": the simplified JKR pull-off
   /// 3/2 pi gamma r* of dem/contact/cohesion/jkr.hpp, gamma the pairs' surface_energy (moisture).
   std::string cohesion = "none";

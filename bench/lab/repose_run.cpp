@@ -96,6 +96,7 @@ LabResult run(const config::Table& config, RunContext& ctx) {
       {"stalk_steel", pair_json(setup.stalk_steel)},
       {"rolling_model", setup.rolling_model},
       {"clump_mass", clump_mass_name(setup.clump_mass)},
+      {"rolling_arm_factor", setup.rolling_arm_factor},
       {"cohesion", setup.cohesion},
       {"stalk_stalk_surface_energy", setup.stalk_stalk.surface_energy},
       {"stalk_steel_surface_energy", setup.stalk_steel.surface_energy},

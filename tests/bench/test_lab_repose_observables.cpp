@@ -177,6 +177,19 @@ TEST_CASE("The repose test's gap keys are read and checked, errors naming the ke
   }
 }
 
+TEST_CASE("A rolling arm factor brakes as the rolling friction times it: the same pile to the bit", "[unit]") {
+  // 0.16 x 0.5 is 0.08 exactly in binary, so both runs give the pair table the same numbers.
+  calbench::test::TemporaryFolder folder;
+  const json scaled = run_cheap({"contact.rolling_arm_factor=0.5"}, "scaled", folder);
+  const json halved = run_cheap({"contact.stalk_stalk.rolling_friction=0.08", "contact.stalk_steel.rolling_friction=0.08"},
+                                "halved", folder);
+  CHECK(scaled["samples"] == halved["samples"]);
+  CHECK(scaled["inputs"]["rolling_arm_factor"] == 0.5);
+  CHECK(scaled["inputs"]["stalk_stalk"]["rolling_friction"] == 0.16);
+  const json plain = run_cheap({}, "plain", folder);
+  CHECK(plain["samples"] != scaled["samples"]);
+}
+
 TEST_CASE("The repose gap keys at their defaults leave a pile's result.json as it was, and every observable is read",
           "[unit]") {
   calbench::test::TemporaryFolder folder;
