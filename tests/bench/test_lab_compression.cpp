@@ -85,19 +85,20 @@ TEST_CASE("The rate sweep's kinetic energy over work falls with slower loading, 
 
 TEST_CASE("The Young's modulus factor is a time scale: f E at a plate sqrt(f) times slower", "[physics]") {
   // All stiffnesses times f give the unscaled forces times f at sqrt(f) times the speed, step for
-  // step. Not to round-off: measured 2.5e-5 in E, 2e-4 in nu, 4e-5 in KE/W at f = 0.01 (some part
-  // of the contact law does not scale with time; not found), against 2 % between the speeds.
+  // step: the contact law, the bonds and the plates are an exact similarity. At f = 1/64 every
+  // scaling is a power of two (sqrt(f) = 1/8), so no product rounds differently and the runs agree
+  // to the bit. At other factors they agree to round-off amplified by the run: f = 0.25 plus one ulp
+  // moves E by 1.75e-5 and nu by 1.3e-4 (f = 0.01: 2.5e-5 and 1.9e-4), against 2 % between the speeds.
   const auto full = quick_settings({"specimen.level=\"medium\""});
-  const auto scaled = quick_settings({"specimen.level=\"medium\"", "material.youngs_modulus_factor=0.01"});
+  const auto scaled = quick_settings({"specimen.level=\"medium\"", "material.youngs_modulus_factor=0.015625"});
   const auto pose = lab::compression::draw_pose(full, 5);
   const double end = full.fit_to_strain * full.base.stalk.length;
   const auto a = lab::compression::run_at(full, pose, 2.0, end, 1);
-  const auto b = lab::compression::run_at(scaled, pose, 0.2, end, 1);
+  const auto b = lab::compression::run_at(scaled, pose, 0.25, end, 1);
   CHECK(b.steps == a.steps);
-  CHECK(b.youngs_modulus / 0.01 == Approx(a.youngs_modulus).epsilon(1e-4));
-  CHECK(b.poisson_ratio == Approx(a.poisson_ratio).epsilon(1e-3));
-  CHECK(b.curve.back().kinetic_energy / b.curve.back().work ==
-        Approx(a.curve.back().kinetic_energy / a.curve.back().work).epsilon(1e-4));
+  CHECK(b.youngs_modulus * 64.0 == a.youngs_modulus);
+  CHECK(b.poisson_ratio == a.poisson_ratio);
+  CHECK(b.curve.back().kinetic_energy / b.curve.back().work == a.curve.back().kinetic_energy / a.curve.back().work);
   // And not the same thing as the full modulus at the slower speed (the test can tell them apart).
   const auto slow = lab::compression::run_at(full, pose, 0.2, end, 1);
   CHECK(slow.steps > 5 * a.steps);
