@@ -180,7 +180,9 @@ TEST_CASE("The restitution the damping produces agrees with a CVODE integration 
   const auto l = test::law("hertz", "hertz_mindlin", "none", "none");
   const double speed = 1.0;
   const double mass = 326.0 * 4.0 / 3.0 * M_PI * std::pow(radius, 3);
-  std::printf("\nrestitution: input e | CVODE (same ODE) | explicit, 1000 steps/contact | explicit, 20%% Rayleigh\n");
+  std::printf("\nrestitution: input e | CVODE (same ODE) | explicit, 1000 steps/contact | explicit, 20%% Rayleigh"
+              " | 5%% Rayleigh\n");
+  double worst_coarse = 0.0, worst_finer = 0.0;
   for (int k = 1; k <= 19; ++k) {
     const double e = 0.05 * k;
     const Impact fine = wall_impact(l, e, speed, 1000);
@@ -191,14 +193,25 @@ TEST_CASE("The restitution the damping produces agrees with a CVODE integration 
     const auto& p = table.pair(0, 1);
     const double t_c = integrate::hertz_contact_time(mass, radius, p.effective_youngs_modulus, speed);
     const double reference = cvode_restitution(wall_ode(p, mass), speed, t_c);
-    // The same impact at the production step (20% of Rayleigh), for the table only.
+    // The same impact at the production step (20% of Rayleigh, about 12 steps a contact) and at a
+    // quarter of it.
     const auto& stalk = table.material(0);
     const double rayleigh = integrate::rayleigh_time(radius, stalk.density, stalk.shear_modulus(), stalk.poisson_ratio);
     const Impact coarse = wall_impact(l, e, speed, t_c / (0.2 * rayleigh));
-    std::printf("  %.2f | %.5f | %.5f | %.5f\n", e, reference, fine.restitution, coarse.restitution);
+    const Impact finer = wall_impact(l, e, speed, t_c / (0.05 * rayleigh));
+    std::printf("  %.2f | %.5f | %.5f | %.5f | %.5f\n", e, reference, fine.restitution, coarse.restitution,
+                finer.restitution);
     INFO("input e = " << e);
     CHECK(fine.restitution == Approx(reference).epsilon(0.005));
+    worst_coarse = std::max(worst_coarse, std::abs(coarse.restitution - reference));
+    worst_finer = std::max(worst_finer, std::abs(finer.restitution - reference));
   }
+  // At the production step the explicit integration misses e by up to 0.016 (e = 0.05 comes back as
+  // 0.035, 0.60 as 0.612: where the contact starts within a step decides the sign); a quarter of the
+  // step shrinks the worst miss at least twofold, so it is the step's error, not the damping's.
+  INFO("worst |e - CVODE| at 20% Rayleigh " << worst_coarse << ", at 5% " << worst_finer);
+  CHECK(worst_coarse < 0.02);
+  CHECK(worst_finer < 0.5 * worst_coarse);
 }
 
 TEST_CASE("The EDEM damping formula returns the input restitution of a Hertz contact (a finding)", "[physics]") {
