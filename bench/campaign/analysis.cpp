@@ -1,6 +1,5 @@
 #include "bench/campaign/analysis.hpp"
 
-#include <cstdio>
 #include <stdexcept>
 
 #include "bench/io/files.hpp"
@@ -10,76 +9,51 @@ namespace calbench::campaign {
 namespace cal = calbench::calibration;
 using ojson = nlohmann::ordered_json;
 
-namespace {
-std::string exact(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
-}  // namespace
-
 cal::DataTable design_table(const CampaignFolder& folder, std::vector<int>* run_ids) {
   const Campaign& c = folder.campaign;
-  std::string csv;
-  for (const auto& f : c.factors) csv += f.symbol + ",";
-  csv += c.response_name + "\n";
-  int rows = 0;
+  std::vector<std::string> symbols;
+  for (const auto& f : c.factors) symbols.push_back(f.symbol);
+  std::vector<std::vector<double>> coded;
+  std::vector<double> responses;
   for (const auto& r : folder.db.runs("design")) {
     if (r.status != "done" || !r.response) continue;
-    for (double x : r.coded) csv += exact(x) + ",";
-    csv += exact(*r.response) + "\n";
+    coded.push_back(r.coded);
+    responses.push_back(*r.response);
     if (run_ids) run_ids->push_back(r.run_id);
-    ++rows;
   }
   const auto counts = folder.db.counts("design");
-  if (rows == 0)
+  if (coded.empty())
     throw std::invalid_argument(folder.dir.string() + ": no design run is done yet (" + std::to_string(counts.pending) +
                                 " pending, " + std::to_string(counts.failed) + " failed); run `calbench campaign run " +
                                 folder.dir.string() + "` first");
-  return cal::DataTable::parse(csv, (folder.dir / "campaign.sqlite").string() + " (done design runs)");
+  return cal::runs_table(symbols, c.response_name, coded, responses,
+                         (folder.dir / "campaign.sqlite").string() + " (done design runs)");
+}
+
+cal::StudyModel study_model(const CampaignFolder& folder) {
+  const Campaign& c = folder.campaign;
+  cal::StudyModel m;
+  m.source = folder.dir.string();
+  m.response = c.response_name;
+  m.factors = c.coding();
+  m.order = c.model;
+  m.reduce = c.reduce;
+  m.alpha_out = c.alpha_out;
+  m.target = c.target;
+  m.bounds = c.bounds;
+  m.optimizer_starts = c.optimizer_starts;
+  m.optimizer_seed = c.optimizer_seed;
+  return m;
 }
 
 CampaignAnalysis analyze_campaign(const CampaignFolder& folder) {
-  const Campaign& c = folder.campaign;
   CampaignAnalysis out;
   const cal::DataTable table = design_table(folder, &out.run_ids);
-  cal::AnalysisOptions o;
-  o.response = c.response_name;
-  for (const auto& f : c.factors) o.factor_columns.push_back(f.symbol);
-  o.order = c.model;
-  o.reduce = c.reduce;
-  o.alpha_out = c.alpha_out;
-  o.coded_input = true;  // the database holds the design's exact coded values: nothing to snap
-  o.ranges = c.coding();
-  out.analysis = cal::analyze(table, o);
-  if (!c.target) return out;
-
-  // Design-Expert's default desirability limits are the observed extremes, widened to the target.
-  const auto& an = out.analysis;
-  cal::ResponseGoal g;
-  g.name = an.response;
-  g.goal = cal::Goal::target;
-  g.target = *c.target;
-  g.lower = std::min(an.y.minCoeff(), *c.target);
-  g.upper = std::max(an.y.maxCoeff(), *c.target);
-  if (!(g.lower < g.upper)) throw std::invalid_argument(folder.dir.string() + ": the response is constant");
-  auto& p = out.problem;
-  p.factors = an.factors;
-  p.set_factorial_box();
-  if (!c.bounds.empty()) {
-    std::vector<cal::Factor> bounds;
-    for (std::size_t i = 0; i < c.factors.size(); ++i)
-      bounds.push_back({c.factors[i].symbol, c.bounds[i].first, c.bounds[i].second});
-    p.set_actual_bounds(bounds);
-  }
-  p.responses = {cal::coded_response(an.coded_model)};
-  p.goals = {g};
-  cal::OptimizerOptions oo;
-  oo.starts = c.optimizer_starts;
-  oo.seed = c.optimizer_seed;
-  out.optimum = cal::optimize_desirability(p, oo);
-  out.optimized = true;
+  auto study = cal::analyze_study(table, study_model(folder));
+  out.analysis = std::move(study.analysis);
+  out.optimized = study.optimized;
+  out.problem = std::move(study.problem);
+  out.optimum = std::move(study.optimum);
   return out;
 }
 

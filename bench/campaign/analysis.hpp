@@ -4,7 +4,8 @@
 // Design-Expert takes them), ANOVA and optional backward elimination (calibration/rsm/analysis.hpp),
 // the equation in coded and actual units, then the desirability search for the target within the
 // bounds (eq. (11); calibration/optimize/optimizer.hpp), whose best solution is the optimum the
-// verification runs use. Through the libraries only: nothing here runs a simulation.
+// verification runs use. The statistics are calibration/study/study.hpp's (analyze_study); this
+// file reads the done runs from the database and writes the JSON. Nothing here runs a simulation.
 //
 // The analysis JSON (a public interface: what `calbench campaign analyze --json` prints, what the
 // database keeps in campaign.analysis_json and DIR/analysis.json holds; `campaign verify`,
@@ -22,6 +23,7 @@
 #include "bench/campaign/runner.hpp"
 #include "calibration/optimize/optimizer.hpp"
 #include "calibration/rsm/analysis.hpp"
+#include "calibration/study/study.hpp"
 
 namespace calbench::campaign {
 
@@ -50,6 +52,9 @@ StoredAnalysis store_analysis(CampaignFolder& folder);
 
 /// The table the fit reads: coded factor columns and the response, one row per done design run.
 calibration::DataTable design_table(const CampaignFolder& folder, std::vector<int>* run_ids = nullptr);
+
+/// What analyze_study needs of the campaign: its coding, model, target, bounds and optimiser.
+calibration::StudyModel study_model(const CampaignFolder& folder);
 
 /// Verification rows at `coded` (one per run, seeds from the campaign's verification seed).
 std::vector<RunRow> verification_rows(const Campaign& campaign, const Eigen::VectorXd& coded);

@@ -6,17 +6,18 @@
 //   campaign.lock     held (flock) by the one process that runs the campaign
 //   runs/run_NNNN/    one folder per run: what `calbench run` wrote, its stdout and stderr
 //
-// Each run is a CHILD PROCESS, `calbench run TEST --json --out runs/run_NNNN --seed S --threads T
-// [--quick] [--config lab_config.toml] --set ... --set FACTOR_KEY=VALUE ...`, fork/exec of the
-// running program (/proc/self/exe), so a crash of one run cannot touch the database or the other
-// runs. The runner alone writes the database, one transaction per state change: pending -> running
-// (attempts + 1, started) before the child starts, running -> done | failed (response, result
-// JSON, finished, wall time, error) after it ended. Killed at any moment, the runner leaves rows
-// that are pending, done, failed, or running; on the next start (holding the lock, so nobody else
-// runs them) the running ones go back to pending and everything pending is run. A child outlives a
-// killed runner by no more than an instant: it gets SIGKILL when its parent dies (PR_SET_PDEATHSIG).
-#include <sys/types.h>
-
+// Runs reach the simulation only through a calibration::Evaluator (calibration/evaluate/
+// evaluator.hpp): by default the lab-test evaluator (bench/campaign/lab_evaluator.hpp), one CHILD
+// PROCESS per run, `calbench run TEST --json --out runs/run_NNNN --seed S --threads T [--quick]
+// [--config lab_config.toml] --set ... --set FACTOR_KEY=VALUE ...`, so a crash of one run cannot
+// touch the database or the other runs; the MPI master (bench/campaign/mpi/) is another evaluator,
+// whose workers start the same children. The runner alone writes the database, one transaction
+// per state change: pending -> running (attempts + 1, started) when the evaluator starts the run,
+// running -> done | failed (response, result JSON, finished, wall time, error) when it has ended.
+// Killed at any moment, the runner leaves rows that are pending, done, failed, or running; on the
+// next start (holding the lock, so nobody else runs them) the running ones go back to pending and
+// everything pending is run. A child outlives a killed runner by no more than an instant: it gets
+// SIGKILL when its parent dies (PR_SET_PDEATHSIG).
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -24,6 +25,9 @@
 
 #include "bench/campaign/campaign.hpp"
 #include "bench/campaign/database.hpp"
+#include "bench/campaign/lab_evaluator.hpp"
+#include "calibration/evaluate/evaluator.hpp"
+#include "common/child_process.hpp"
 
 namespace calbench::campaign {
 
@@ -48,12 +52,9 @@ bool is_campaign_folder(const std::filesystem::path& path);
 class CampaignLock {
  public:
   explicit CampaignLock(const std::filesystem::path& dir);
-  ~CampaignLock();
-  CampaignLock(const CampaignLock&) = delete;
-  CampaignLock& operator=(const CampaignLock&) = delete;
 
  private:
-  int fd_ = -1;
+  common::FileLock lock_;
 };
 
 struct RunnerOptions {
@@ -71,46 +72,34 @@ struct RunnerReport {
   StatusCounts counts;  ///< the whole database afterwards
 };
 
-/// Runs every pending run of the folder (any kind), `jobs` at once, until none is left. While no
-/// run of the campaign is done, a child that exits with status 2 (its input was rejected: a wrong
+/// Runs every pending run of the folder (any kind) with the campaign's lab-test evaluator
+/// (lab_settings), `jobs` at once, until none is left. While no run of the campaign is done, a
+/// child that exits with status 2 (its input was rejected: a wrong
 /// config key or value) stops the campaign: no new run starts, and once the others end
 /// std::invalid_argument is thrown with the child's message, since every other run would fail
 /// alike. Later, status 2 is one failed run (lab tests also use it for a measurement they cannot make).
 RunnerReport run_pending(CampaignFolder& folder, const RunnerOptions& options);
 
-/// One run's launch and reading, as run_pending does them, for runners elsewhere (the MPI workers
-/// of bench/campaign/mpi/): the same child, the same folder, the same judgement of how it ended.
-///
+/// How run_pending reports progress on stderr: `counts`, a line of the database's counts redrawn in
+/// place on a terminal (one per finished run elsewhere); `per_run`, one line per finished run with
+/// the counts and which worker ran it (the MPI master's).
+enum class ProgressStyle { counts, per_run };
+
+/// Every pending run of the folder evaluated by `evaluator`, `jobs` at once, as run_pending does
+/// it (the same bookkeeping, resume and stop on a rejected input): each pending row is a point
+/// (its actual factor values, its seed, artefacts at DIR/runs/run_NNNN) and the evaluation's
+/// quantity called response_name is the response.
+RunnerReport evaluate_pending(CampaignFolder& folder, const RunnerOptions& options, calibration::Evaluator& evaluator,
+                              int jobs, ProgressStyle progress = ProgressStyle::counts);
+
+/// The lab-test evaluator of a campaign: its test, config, sets, fidelity and threads, the factors'
+/// config keys as parameters and one response, named response_name, at the dotted key `response`.
+LabTestSettings lab_settings(const Campaign& campaign);
+
 /// The folder of run `run_id` relative to the campaign folder: "runs/run_0007".
 std::filesystem::path run_folder(int run_id);
-/// The child's arguments after the program path: `run TEST --json --out OUT --seed S --threads T ...`.
-std::vector<std::string> run_arguments(const Campaign& campaign, const RunRow& row, const std::filesystem::path& out);
 
-struct LaunchedRun {
-  pid_t pid = -1;
-  std::filesystem::path out;
-  double start = 0;  ///< [s] steady clock
-};
-/// Empties `out` and starts `exe args...` there, its stdout and stderr in out/stdout.json and
-/// out/stderr.log, killed (SIGKILL) if the calling process dies. Does not wait.
-LaunchedRun launch_run(const std::filesystem::path& exe, const std::vector<std::string>& args,
-                       const std::filesystem::path& out);
-
-struct RunOutcome {
-  std::optional<double> response;  ///< set: the run is done; unset: it failed, see `error`
-  std::string result_json;
-  std::string error;
-  bool rejected_input = false;  ///< it exited with status 2 (see run_pending)
-  std::string stderr_tail;
-  double wall_seconds = 0;
-};
-/// The outcome of a child that ended with waitpid status `wait_status`, read from its folder `out`.
-RunOutcome run_outcome(int wait_status, const std::filesystem::path& out, const std::string& response_key,
-                       double wall_seconds);
 /// The error run_pending throws when run `run_id` rejected its input before any run was done.
-std::string rejected_input_message(const Campaign& campaign, int run_id, const RunOutcome& outcome);
-
-/// The value at a dotted key of a result JSON ("mean", "details.geometric.mean"), if it is a number.
-std::optional<double> response_value(const std::string& result_json, const std::string& dotted_key);
+std::string rejected_input_message(const Campaign& campaign, int run_id, const calibration::Evaluation& evaluation);
 
 }  // namespace calbench::campaign

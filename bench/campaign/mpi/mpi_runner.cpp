@@ -5,9 +5,7 @@
 
 #ifdef CALBENCH_HAVE_MPI
 #include <mpi.h>
-#include <sys/wait.h>
 
-#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstdint>
@@ -16,7 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "bench/version.hpp"
+#include "bench/campaign/lab_evaluator.hpp"
 #endif
 
 namespace calbench::campaign::mpi {
@@ -54,10 +52,6 @@ enum Tag : int { tag_ready = 1, tag_result = 2, tag_work = 3, tag_stop = 4 };
 // keeps its core free for a simulation.
 constexpr auto poll_interval = std::chrono::milliseconds(10);
 
-double now_seconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
 // Messages are CBOR; texts read from files (result JSON, the tail of a stderr that may end inside
 // a UTF-8 sequence) travel as bytes, so they arrive exactly as the serial runner would store them.
 json bytes(const std::string& s) { return json::binary(std::vector<std::uint8_t>(s.begin(), s.end())); }
@@ -86,6 +80,43 @@ json receive(const MPI_Status& probed) {
   std::vector<std::uint8_t> buffer(static_cast<std::size_t>(n));
   MPI_Recv(buffer.data(), n, MPI_BYTE, probed.MPI_SOURCE, probed.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
   return buffer.empty() ? json() : json::from_cbor(buffer);
+}
+
+// An evaluation as a message, and back; NaN (an unknown sd) travels as CBOR's NaN.
+json evaluation_message(const calibration::Evaluation& e) {
+  json quantities = json::array();
+  for (const auto& q : e.quantities)
+    quantities.push_back({{"name", q.name}, {"mean", q.mean}, {"sd", q.sd}, {"n", q.n}, {"samples", q.samples}});
+  return {{"status", std::string(calibration::status_name(e.status))},
+          {"error", bytes(e.error)},
+          {"detail", bytes(e.detail)},
+          {"record", bytes(e.record)},
+          {"artefacts", e.artefacts.string()},
+          {"wall_seconds", e.wall_seconds},
+          {"quantities", quantities}};
+}
+
+calibration::Evaluation evaluation_from_message(const json& m) {
+  calibration::Evaluation e;
+  const auto status = m.at("status").get<std::string>();
+  e.status = status == "done"       ? calibration::EvaluationStatus::done
+             : status == "rejected" ? calibration::EvaluationStatus::rejected
+                                    : calibration::EvaluationStatus::failed;
+  e.error = text(m.at("error"));
+  e.detail = text(m.at("detail"));
+  e.record = text(m.at("record"));
+  e.artefacts = m.at("artefacts").get<std::string>();
+  e.wall_seconds = m.at("wall_seconds").get<double>();
+  for (const auto& q : m.at("quantities")) {
+    calibration::Quantity v;
+    v.name = q.at("name").get<std::string>();
+    v.mean = q.at("mean").get<double>();
+    v.sd = q.at("sd").get<double>();
+    v.n = q.at("n").get<int>();
+    v.samples = q.at("samples").get<std::vector<double>>();
+    e.quantities.push_back(std::move(v));
+  }
+  return e;
 }
 
 }  // namespace
@@ -117,39 +148,58 @@ Master::Master(const Session& session)
 
 int Master::busy() const {
   int n = 0;
-  for (int id : busy_with_) n += id != 0;
+  for (std::size_t id : busy_with_) n += id != 0;
   return n;
 }
 
-RunnerReport Master::run_pending(CampaignFolder& folder, const RunnerOptions& options) {
-  const Campaign& c = folder.campaign;
-  Database& db = folder.db;
-  RunnerReport report;
-  report.jobs = workers();
-  report.reset_running = db.reset_running();
-  if (options.retry_failed) db.reset_failed();
-  std::vector<RunRow> queue;
-  for (auto& r : db.runs())
-    if (r.status == "pending") queue.push_back(std::move(r));
-  const fs::path dir = fs::absolute(folder.dir);
-  const double start = now_seconds();
+class Master::Pool : public calibration::Evaluator {
+ public:
+  Pool(Master& master, LabTestSettings settings) : master_(master), settings_(std::move(settings)) {}
+  std::vector<std::string> parameters() const override { return settings_.keys; }
+  std::vector<std::string> quantities() const override {
+    std::vector<std::string> out;
+    for (const auto& r : settings_.responses) out.push_back(r.name);
+    return out;
+  }
+  calibration::Evaluation evaluate(const calibration::Point& point) override {
+    calibration::Evaluation out;
+    calibration::BatchHooks hooks;
+    hooks.finished = [&](std::size_t, const calibration::Evaluation& e) {
+      out = e;
+      return true;
+    };
+    evaluate_batch({point}, 1, hooks);
+    return out;
+  }
+  /// One point per idle worker at a time; `jobs` is the number of workers.
+  void evaluate_batch(const std::vector<calibration::Point>& points, int jobs,
+                      const calibration::BatchHooks& hooks) override;
+
+ private:
+  Master& master_;
+  LabTestSettings settings_;
+};
+
+void Master::Pool::evaluate_batch(const std::vector<calibration::Point>& points, int /*jobs*/,
+                                  const calibration::BatchHooks& hooks) {
+  Master& m = master_;
+  const json settings = settings_json(settings_);
   std::size_t next = 0;
-  std::string input_error;
+  bool more = true;
   while (true) {
-    for (int r = 1; r < size_ && input_error.empty() && next < queue.size(); ++r) {
+    for (int r = 1; r < m.size_ && more && next < points.size(); ++r) {
       const auto ri = static_cast<std::size_t>(r);
-      if (!ready_[ri] || stopped_[ri] || busy_with_[ri] != 0) continue;
-      const RunRow& row = queue[next++];
-      const fs::path artefacts = run_folder(row.run_id);
-      db.mark_running(row.run_id, utc_timestamp(), artefacts.string(), calbench::version);
-      const fs::path out = dir / artefacts;
+      if (!m.ready_[ri] || m.stopped_[ri] || m.busy_with_[ri] != 0) continue;
+      const std::size_t i = next++;
+      if (hooks.started) hooks.started(i);
+      const auto& p = points[i];
       send(r, tag_work,
-           {{"run_id", row.run_id}, {"out", out.string()}, {"response", c.response},
-            {"args", run_arguments(c, row, out)}});
-      busy_with_[ri] = row.run_id;
-      ++report.launched;
+           {{"job", i + 1},
+            {"settings", settings},
+            {"point", {{"values", p.values}, {"seed", p.seed}, {"artefacts", p.artefacts.string()}}}});
+      m.busy_with_[ri] = i + 1;
     }
-    if (busy() == 0 && (next >= queue.size() || !input_error.empty())) break;
+    if (m.busy() == 0 && (next >= points.size() || !more)) break;
     const auto probed = poll(MPI_ANY_SOURCE);
     if (!probed) {
       std::this_thread::sleep_for(poll_interval);
@@ -158,43 +208,26 @@ RunnerReport Master::run_pending(CampaignFolder& folder, const RunnerOptions& op
     const json message = receive(*probed);
     const auto source = static_cast<std::size_t>(probed->MPI_SOURCE);
     if (probed->MPI_TAG == tag_ready) {
-      ready_[source] = true;
+      m.ready_[source] = true;
       continue;
     }
     if (probed->MPI_TAG != tag_result)
       throw std::runtime_error("rank 0 got an unexpected message (tag " + std::to_string(probed->MPI_TAG) + ")");
-    const int run_id = message.at("run_id").get<int>();
-    if (run_id != busy_with_[source])
-      throw std::runtime_error("rank " + std::to_string(source) + " returned run " + std::to_string(run_id) +
-                               " but was given run " + std::to_string(busy_with_[source]));
-    RunOutcome outcome;
-    if (!message.at("response").is_null()) outcome.response = message["response"].get<double>();
-    outcome.result_json = text(message.at("result_json"));
-    outcome.error = text(message.at("error"));
-    outcome.stderr_tail = text(message.at("stderr_tail"));
-    outcome.rejected_input = message.at("rejected_input").get<bool>();
-    outcome.wall_seconds = message.at("wall_seconds").get<double>();
-    // As run_pending: status 2 before any run is done means the campaign's input is wrong.
-    if (outcome.rejected_input && input_error.empty() && db.counts().done == 0)
-      input_error = rejected_input_message(c, run_id, outcome);
-    const bool ok = outcome.response.has_value();
-    db.mark_finished(run_id, ok ? "done" : "failed", outcome.response, outcome.result_json, utc_timestamp(),
-                     outcome.wall_seconds, outcome.error);
-    (ok ? report.done : report.failed) += 1;
-    busy_with_[source] = 0;
-    ++runs_per_rank_[source];
-    if (options.show_progress) {
-      const auto counts = db.counts();
-      std::fprintf(stderr, "campaign %s: %d/%d done, %d failed, %d running, %d pending; %.0f s (run %d %s on rank %zu in %.1f s)\n",
-                   c.name.c_str(), counts.done, counts.total(), counts.failed, counts.running, counts.pending,
-                   now_seconds() - start, run_id, ok ? "done" : "failed", source, outcome.wall_seconds);
-      std::fflush(stderr);
-    }
+    const auto job = message.at("job").get<std::size_t>();
+    if (job != m.busy_with_[source])
+      throw std::runtime_error("rank " + std::to_string(source) + " returned point " + std::to_string(job) +
+                               " but was given point " + std::to_string(m.busy_with_[source]));
+    calibration::Evaluation e = evaluation_from_message(message);
+    e.worker = "rank " + std::to_string(source);
+    m.busy_with_[source] = 0;
+    ++m.runs_per_rank_[source];
+    if (hooks.finished && !hooks.finished(job - 1, e)) more = false;
   }
-  report.wall_seconds = now_seconds() - start;
-  report.counts = db.counts();
-  if (!input_error.empty()) throw std::invalid_argument(input_error);
-  return report;
+}
+
+RunnerReport Master::run_pending(CampaignFolder& folder, const RunnerOptions& options) {
+  Pool pool(*this, lab_settings(folder.campaign));
+  return evaluate_pending(folder, options, pool, workers(), ProgressStyle::per_run);
 }
 
 void Master::stop_workers() {
@@ -221,7 +254,6 @@ void Master::stop_workers() {
 }
 
 void worker(const Session& session) {
-  const fs::path exe = fs::read_symlink("/proc/self/exe");
   send(0, tag_ready, json());
   while (true) {
     const auto probed = poll(0);
@@ -231,28 +263,20 @@ void worker(const Session& session) {
     }
     const json message = receive(*probed);
     if (probed->MPI_TAG == tag_stop) return;
-    const int run_id = message.at("run_id").get<int>();
-    RunOutcome outcome;
+    calibration::Evaluation e;
     try {
-      const fs::path out = message.at("out").get<std::string>();
-      const LaunchedRun child = launch_run(exe, message.at("args").get<std::vector<std::string>>(), out);
-      int status = 0;
-      while (waitpid(child.pid, &status, 0) < 0)
-        if (errno != EINTR) throw std::runtime_error("waitpid failed");
-      outcome = run_outcome(status, out, message.at("response").get<std::string>(), now_seconds() - child.start);
-    } catch (const std::exception& e) {
+      LabTestEvaluator evaluator(settings_from_json(message.at("settings")));
+      const json& p = message.at("point");
+      e = evaluator.evaluate({p.at("values").get<std::vector<double>>(), p.at("seed").get<std::uint64_t>(),
+                              p.at("artefacts").get<std::string>()});
+    } catch (const std::exception& ex) {
       // The run fails, the worker goes on: a full disk on one node is not the campaign's end.
-      outcome = RunOutcome{};
-      outcome.error = "rank " + std::to_string(session.rank()) + " could not run it: " + e.what();
+      e = calibration::Evaluation{};
+      e.error = "rank " + std::to_string(session.rank()) + " could not run it: " + ex.what();
     }
-    send(0, tag_result,
-         {{"run_id", run_id},
-          {"response", outcome.response ? json(*outcome.response) : json(nullptr)},
-          {"result_json", bytes(outcome.result_json)},
-          {"error", bytes(outcome.error)},
-          {"stderr_tail", bytes(outcome.stderr_tail)},
-          {"rejected_input", outcome.rejected_input},
-          {"wall_seconds", outcome.wall_seconds}});
+    json message_out = evaluation_message(e);
+    message_out["job"] = message.at("job");
+    send(0, tag_result, message_out);
   }
 }
 

@@ -2,12 +2,13 @@
 // Campaign runs over MPI ranks: `mpirun -np N calbench calibrate CAMPAIGN`. Rank 0 is the
 // master: it alone opens the campaign folder's lock and SQLite database, and it runs no simulation.
 // Ranks 1..N-1 are workers: each asks for a run, gets one (dynamic load balancing: runs differ in
-// cost, so a fixed split would leave ranks idle), starts it as the same child process the serial
-// runner starts (bench/campaign/runner.hpp: `calbench run TEST --json --out DIR/runs/run_NNNN ...`,
-// with the campaign's --threads; a crash of a simulation ends that run, not the worker), waits for
-// it and sends back what run_outcome() read from the run folder; rank 0 stores it with the same
-// Database calls as run_pending. A run's seed is in its row, so the database is the same for any
-// number of ranks.
+// cost, so a fixed split would leave ranks idle), evaluates it with the lab-test evaluator the
+// serial runner uses (bench/campaign/lab_evaluator.hpp: the same child `calbench run TEST --json
+// --out DIR/runs/run_NNNN ...`, with the campaign's --threads; a crash of a simulation ends that
+// run, not the worker) and sends the evaluation back. On rank 0 the workers are one more
+// calibration::Evaluator, whose batch hands out the points, under the serial runner's own
+// run_pending (bench/campaign/runner.hpp): the same database bookkeeping, resume and stop on a
+// rejected input. A run's seed is in its row, so the database is the same for any number of ranks.
 //
 // The run folders are written by the workers, at the path rank 0 gives (its absolute campaign
 // folder): on a cluster the campaign folder must be on a file system every node sees (home or
@@ -20,8 +21,8 @@
 // with `mpirun --enable-recovery`: without ULFM, MPI cannot tell rank 0 that a worker died, and it
 // would wait for that worker's run for ever.)
 //
-// Messages (MPI_CHAR, JSON text): worker -> 0 `ready` once at start, then a `result` after each run;
-// 0 -> worker `work` {run_id, out, response, args} or `stop`. Ranks wait by polling with short
+// Messages (MPI_BYTE, CBOR): worker -> 0 `ready` once at start, then a `result` (the evaluation)
+// after each run; 0 -> worker `work` {job, settings (the lab-test evaluator's), point} or `stop`. Ranks wait by polling with short
 // sleeps, not in a blocking receive: Open MPI's blocking calls spin a core, and rank 0 shares its
 // node with the workers' simulations.
 #include <filesystem>
@@ -58,7 +59,7 @@ class Session {
 };
 
 /// Rank 0's side: a PendingRunner (bench/campaign/distributed.hpp) that hands the pending runs to
-/// the workers, and the stop at the end.
+/// the workers (through the evaluator Pool), and the stop at the end.
 class Master {
  public:
   explicit Master(const Session& session);
@@ -75,9 +76,10 @@ class Master {
   const std::vector<int>& runs_per_rank() const { return runs_per_rank_; }
 
  private:
+  class Pool;  ///< the workers as a calibration::Evaluator
   int size_;
   std::vector<bool> ready_, stopped_;
-  std::vector<int> busy_with_;  ///< run_id per rank, 0: idle
+  std::vector<std::size_t> busy_with_;  ///< 1 + the batch index of its point per rank, 0: idle
   std::vector<int> runs_per_rank_;
 };
 
