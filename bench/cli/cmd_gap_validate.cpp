@@ -5,13 +5,9 @@
 // neutral twins, then each candidate's signature) are made first by children of their own
 // (`--prepare PART`, hidden), several at once, and the first case then runs alone, so no shared run
 // is raced for.
-#include <fcntl.h>
-#include <sys/file.h>
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -25,6 +21,7 @@
 #include "bench/cli/command.hpp"
 #include "bench/gap/diagnose.hpp"
 #include "bench/gap/validation.hpp"
+#include "common/child_process.hpp"
 
 namespace calbench::cli {
 namespace {
@@ -48,21 +45,13 @@ void progress(const std::string& line) { std::fprintf(stderr, "gap validate: %s\
 // One `calbench gap validate` per folder at a time: two would run the same cases twice.
 class FolderLock {
  public:
-  explicit FolderLock(const fs::path& dir) {
-    const fs::path file = dir / ".lock";
-    fd_ = ::open(file.c_str(), O_CREAT | O_RDWR, 0644);
-    if (fd_ < 0) throw InputError(file.string() + ": cannot be opened for the folder's lock");
-    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      ::close(fd_);
-      throw InputError(dir.string() + ": another `calbench gap validate` is running in this folder");
-    }
+  explicit FolderLock(const fs::path& dir) : lock_(dir / ".lock") {
+    if (!lock_.opened()) throw InputError((dir / ".lock").string() + ": cannot be opened for the folder's lock");
+    if (!lock_.held()) throw InputError(dir.string() + ": another `calbench gap validate` is running in this folder");
   }
-  ~FolderLock() { ::close(fd_); }
-  FolderLock(const FolderLock&) = delete;
-  FolderLock& operator=(const FolderLock&) = delete;
 
  private:
-  int fd_ = -1;
+  common::FileLock lock_;
 };
 
 std::string joined(const std::vector<std::string>& list) {
@@ -87,21 +76,12 @@ std::vector<std::string> child_arguments(const ValidateArgs& a, const std::strin
 }
 
 pid_t launch(const fs::path& exe, const std::vector<std::string>& arguments) {
-  std::vector<std::string> storage{exe.string()};
-  storage.insert(storage.end(), arguments.begin(), arguments.end());
-  std::vector<char*> argv;
-  for (auto& s : storage) argv.push_back(s.data());
-  argv.push_back(nullptr);
-  const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error("gap validate: fork failed");
-  if (pid == 0) {
-    // The child's stdout stays out of the parent's (--json prints there); its stderr is the progress.
-    const int null = ::open("/dev/null", O_WRONLY);
-    if (null >= 0) ::dup2(null, STDOUT_FILENO);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  return pid;
+  // The child's stdout stays out of the parent's (--json prints there); its stderr is the progress.
+  common::SpawnOptions o;
+  o.stdout_file = "/dev/null";
+  const auto child = common::spawn(exe, arguments, o);
+  if (!child.started()) throw std::runtime_error("gap validate: " + child.error);
+  return child.pid;
 }
 
 std::string error_of(const fs::path& out, const std::string& id, const std::string& otherwise) {
@@ -142,12 +122,9 @@ void run_in_children(int jobs, const std::vector<Item>& items,
       active.emplace(launch(exe, arguments(items[next])), std::make_pair(next, now_seconds()));
       ++next;
     }
-    int status = 0;
-    const pid_t pid = ::waitpid(-1, &status, 0);
-    if (pid < 0) {
-      if (errno == EINTR) continue;
-      throw std::runtime_error("gap validate: waitpid failed");
-    }
+    const auto waited = common::wait_any();
+    if (!waited) throw std::runtime_error("gap validate: waitpid failed");
+    const auto [pid, status] = *waited;
     const auto it = active.find(pid);
     if (it == active.end()) continue;
     const auto [k, t0] = it->second;

@@ -1,8 +1,6 @@
 #include "bench/report/chromium.hpp"
 
-#include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -12,8 +10,7 @@
 #include <thread>
 
 #include "bench/io/files.hpp"
-
-extern char** environ;
+#include "common/child_process.hpp"
 
 namespace calbench::report {
 namespace fs = std::filesystem;
@@ -56,8 +53,7 @@ BrowserRun run_headless(const fs::path& chromium, const std::vector<std::string>
   fs::remove_all(work);
   fs::create_directories(work);
   // Every host resolves to nowhere: the page and Chromium's own services cannot fetch anything.
-  std::vector<std::string> argv{chromium.string(),
-                                "--headless",
+  std::vector<std::string> argv{"--headless",
                                 "--no-sandbox",
                                 "--disable-gpu",
                                 "--no-first-run",
@@ -70,31 +66,21 @@ BrowserRun run_headless(const fs::path& chromium, const std::vector<std::string>
                                 "--user-data-dir=" + (work / "profile").string()};
   argv.insert(argv.end(), args.begin(), args.end());
   argv.push_back("file://" + fs::absolute(html).string());
-  std::vector<char*> cargv;
-  for (auto& a : argv) cargv.push_back(a.data());
-  cargv.push_back(nullptr);
-
   const fs::path out_file = work / "stdout", err_file = work / "stderr";
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawnattr_t attr;
-  posix_spawnattr_init(&attr);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);  // its own group, so a timeout kills its helpers too
-  posix_spawnattr_setpgroup(&attr, 0);
-  pid_t pid = -1;
-  const int spawned = posix_spawn(&pid, chromium.c_str(), &actions, &attr, cargv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  posix_spawnattr_destroy(&attr);
+  common::SpawnOptions o;
+  o.stdin_file = "/dev/null";
+  o.stdout_file = out_file;
+  o.stderr_file = err_file;
+  o.own_process_group = true;  // so a timeout kills its helpers too
+  const auto child = common::spawn(chromium, argv, o);
 
   BrowserRun r;
-  if (spawned != 0) {
-    r.err = "could not start " + chromium.string();
+  if (!child.started()) {
+    r.err = "could not start " + chromium.string() + " (" + child.error + ")";
     fs::remove_all(work);
     return r;
   }
+  const pid_t pid = child.pid;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_seconds);
   int status = 0;
   for (;;) {
