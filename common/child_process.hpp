@@ -123,12 +123,14 @@ inline std::string exit_text(int status) {
 }
 
 /// An exclusive, non-blocking flock on `file` (created if missing), released when destroyed or
-/// when the process dies, however it dies. The descriptor is close-on-exec, so children started
-/// afterwards do not keep the lock alive. Check opened() and held().
+/// when the process dies, however it dies. By default the descriptor is close-on-exec, so children
+/// started afterwards do not hold the lock; with `shared_with_children` they inherit it, and the
+/// lock lasts until the last of them has ended too (for children that work in the locked folder
+/// and may outlive their parent). Check opened() and held().
 class FileLock {
  public:
-  explicit FileLock(const std::filesystem::path& file) {
-    fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  explicit FileLock(const std::filesystem::path& file, bool shared_with_children = false) {
+    fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | (shared_with_children ? 0 : O_CLOEXEC), 0644);
     if (fd_ >= 0 && ::flock(fd_, LOCK_EX | LOCK_NB) == 0) held_ = true;
   }
   ~FileLock() {

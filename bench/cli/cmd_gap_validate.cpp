@@ -42,10 +42,12 @@ double now_seconds() {
 
 void progress(const std::string& line) { std::fprintf(stderr, "gap validate: %s\n", line.c_str()); }
 
-// One `calbench gap validate` per folder at a time: two would run the same cases twice.
+// One `calbench gap validate` per folder at a time: two would run the same cases twice. The
+// children of --jobs inherit the lock, so a parent killed while they run leaves the folder locked
+// until they have ended.
 class FolderLock {
  public:
-  explicit FolderLock(const fs::path& dir) : lock_(dir / ".lock") {
+  explicit FolderLock(const fs::path& dir) : lock_(dir / ".lock", true) {
     if (!lock_.opened()) throw InputError((dir / ".lock").string() + ": cannot be opened for the folder's lock");
     if (!lock_.held()) throw InputError(dir.string() + ": another `calbench gap validate` is running in this folder");
   }
