@@ -80,7 +80,7 @@ class CountingEvaluator : public Evaluator {
 
 }  // namespace
 
-TEST_CASE("a quantity of samples has their mean, sample sd and n; an evaluation finds it by name", "[unit]") {
+TEST_CASE("a quantity of samples has their mean, sample sd and n, and an evaluation finds it by name", "[unit]") {
   const auto q = Quantity::of_samples("y", {1.0, 2.0, 6.0});
   CHECK(q.n == 3);
   CHECK(q.mean == Approx(3.0));
