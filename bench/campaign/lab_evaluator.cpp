@@ -1,5 +1,6 @@
 #include "bench/campaign/lab_evaluator.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <map>

@@ -221,7 +221,11 @@ RunnerReport evaluate_pending(CampaignFolder& folder, const RunnerOptions& optio
       input_error = rejected_input_message(c, row.run_id, e);
     const std::optional<double> response = e.mean(c.response_name);
     const bool ok = response.has_value();
-    db.mark_finished(row.run_id, ok ? "done" : "failed", response, e.record, utc_timestamp(), e.wall_seconds, e.error);
+    // A run that finished but whose result lacks the campaign's response is a failure with a reason.
+    const std::string error = ok || !e.error.empty()
+                                  ? e.error
+                                  : "the result has no response '" + c.response + "' (key campaign.response)";
+    db.mark_finished(row.run_id, ok ? "done" : "failed", response, e.record, utc_timestamp(), e.wall_seconds, error);
     (ok ? report.done : report.failed) += 1;
     finished_wall += e.wall_seconds;
     ++finished_here;
