@@ -434,9 +434,9 @@ SimulationOutcome simulate(const Setup& setup, std::uint64_t seed, int threads,
   dem::material::PairTable table;
   const int stalk = table.add_material(setup.stalk);
   const int steel = table.add_material(setup.steel);
-  table.set_pair("stalk", "stalk", setup.stalk_stalk_in_contact());
-  table.set_pair("stalk", "steel", setup.stalk_steel_in_contact());
-  table.set_pair("steel", "steel", setup.stalk_steel_in_contact());  // never used: no steel-steel contact exists
+  table.set_pair("stalk", "stalk", setup.in_contact(setup.stalk_stalk));
+  table.set_pair("stalk", "steel", setup.in_contact(setup.stalk_steel));
+  table.set_pair("steel", "steel", setup.in_contact(setup.stalk_steel));  // never used: no steel-steel contact exists
   dem::contact::ContactLaw law;
   dem::contact::select_model(law, "rolling", setup.rolling_model);
   dem::contact::select_model(law, "cohesion", setup.cohesion);

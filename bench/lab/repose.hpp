@@ -68,14 +68,8 @@ struct Setup : Observation {
   /// the same as mu_r times it). Under edem_element, 1 mm / 5.165 mm gives the coarse stalk's spheres
   /// the torque the paper stalk's 1 mm epidermis spheres get (section 2.2.2, Figure 3).
   double rolling_arm_factor = 1.0;
-  /// The pairs as the simulation uses them: rolling friction times rolling_arm_factor.
-  dem::material::PairParameters stalk_stalk_in_contact() const {
-    auto p = stalk_stalk;
-    p.rolling_friction *= rolling_arm_factor;
-    return p;
-  }
-  dem::material::PairParameters stalk_steel_in_contact() const {
-    auto p = stalk_steel;
+  /// A pair as the simulation uses it: its rolling friction times rolling_arm_factor.
+  dem::material::PairParameters in_contact(dem::material::PairParameters p) const {
     p.rolling_friction *= rolling_arm_factor;
     return p;
   }

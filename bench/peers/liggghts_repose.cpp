@@ -186,8 +186,8 @@ ReposeExport export_repose(const lab::repose::Setup& s, const ReposeExportOption
         "#      friction of stalk-stalk): matrix 1-1 1-2 2-1 2-2, 2-2 unused.\n";
   pair_line("m3 all property/global coefficientRestitution", s.stalk_stalk.restitution, s.stalk_steel.restitution);
   pair_line("m4 all property/global coefficientFriction", s.stalk_stalk.sliding_friction, s.stalk_steel.sliding_friction);
-  pair_line("m5 all property/global coefficientRollingFriction", s.stalk_stalk_in_contact().rolling_friction,
-            s.stalk_steel_in_contact().rolling_friction);
+  pair_line("m5 all property/global coefficientRollingFriction", s.in_contact(s.stalk_stalk).rolling_friction,
+            s.in_contact(s.stalk_steel).rolling_friction);
   in << "pair_style      gran model hertz tangential history rolling_friction cdt\n"
         "pair_coeff      * *\n\n";
 

@@ -62,27 +62,42 @@ TEST_CASE("A sphere dropped on steel gives back the contact restitution through 
   }
 }
 
-TEST_CASE("A stalk dropped flat on N spheres rebounds like one sphere damped sqrt(N) times harder", "[physics]") {
-  // Finding: each sphere-plate contact of a clump is damped with the whole clump's mass
-  // (F_d = -2 sqrt(5/6) beta sqrt(S_n m*) v, m* = clump mass), so N contacts that land at once act
-  // as one contact on M/N with beta x sqrt(N). The coarse chain dropped flat lands on its 4
-  // spheres: its e is that of one sphere with beta' = 2 beta(0.56), i.e. an input restitution
-  // exp(beta' pi / sqrt(1 - beta'^2)) = 0.294 - not 0.56. (EDEM's multi-sphere particles share the
-  // behaviour; a rigid-body restitution would need the contact's effective mass.)
+namespace {
+
+// The coarse chain of full size dropped flat (it lands on its 4 spheres at once), and one sphere of
+// restitution e dropped the same way; both at a fine step, so the step's error stays out.
+Settings flat_coarse(calbench::dem::ClumpContactMass mass) {
   auto s = defaults();
   s.level = "coarse";
   s.orientation = "flat";
   s.random_size = false;
   s.time_step_fraction = 0.05;
-  const Drop flat = run_drop(s, 11);
+  s.clump_mass = mass;
+  return s;
+}
+Settings one_sphere(double restitution) {
+  auto s = defaults();
+  s.shape = "sphere";
+  s.time_step_fraction = 0.05;
+  s.pair.restitution = restitution;
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("A stalk dropped flat on N spheres rebounds like one sphere damped sqrt(N) times harder", "[physics]") {
+  // Finding: each sphere-plate contact of a clump is damped with the whole clump's mass
+  // (F_d = -2 sqrt(5/6) beta sqrt(S_n m*) v, m* = clump mass), so N contacts that land at once act
+  // as one contact on M/N with beta x sqrt(N). The coarse chain dropped flat lands on its 4
+  // spheres: its e is that of one sphere with beta' = 2 beta(0.56), i.e. an input restitution
+  // exp(beta' pi / sqrt(1 - beta'^2)) = 0.294 - not 0.56. (LIGGGHTS's multisphere does the same;
+  // contact.clump_mass = "share" is the alternative, below.)
+  const Drop flat = run_drop(flat_coarse(calbench::dem::ClumpContactMass::body), 11);
   const double beta = 2.0 * dem_beta(0.56);
-  auto one = defaults();
-  one.shape = "sphere";
-  one.time_step_fraction = 0.05;
-  one.pair.restitution = std::exp(beta * M_PI / std::sqrt(1.0 - beta * beta));
-  const Drop sphere = run_drop(one, 11);
+  const double e_in = std::exp(beta * M_PI / std::sqrt(1.0 - beta * beta));
+  const Drop sphere = run_drop(one_sphere(e_in), 11);
   INFO("flat chain: camera " << flat.camera_ratio << ", true " << flat.true_ratio << " on " << flat.max_sphere_contacts
-                             << " spheres; sphere with e_in = " << one.pair.restitution << ": true " << sphere.true_ratio);
+                             << " spheres; sphere with e_in = " << e_in << ": true " << sphere.true_ratio);
   CHECK(flat.max_sphere_contacts == 4);
   CHECK(flat.rotation_share < 1e-3);
   CHECK(flat.true_ratio < 0.35);
@@ -94,17 +109,8 @@ TEST_CASE("With contact masses shared by volume, a stalk dropped flat rebounds a
   // contact.clump_mass = "share": each of the N contacts carries M/N (equal spheres), so each is the
   // contact of a sphere of mass M/N and the flat landing returns the pair's restitution, as one
   // sphere dropped on the plate does (the damping of eq. 3-4 returns e whatever the mass).
-  auto s = defaults();
-  s.level = "coarse";
-  s.orientation = "flat";
-  s.random_size = false;
-  s.time_step_fraction = 0.05;
-  s.clump_mass = calbench::dem::ClumpContactMass::share;
-  const Drop flat = run_drop(s, 11);
-  auto one = defaults();
-  one.shape = "sphere";
-  one.time_step_fraction = 0.05;
-  const Drop sphere = run_drop(one, 11);
+  const Drop flat = run_drop(flat_coarse(calbench::dem::ClumpContactMass::share), 11);
+  const Drop sphere = run_drop(one_sphere(0.56), 11);
   INFO("flat chain, shared masses: true " << flat.true_ratio << " on " << flat.max_sphere_contacts
                                           << " spheres; one sphere: true " << sphere.true_ratio);
   CHECK(flat.max_sphere_contacts == 4);
